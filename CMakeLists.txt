@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.22)
+project(blendem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(BLENDEM_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+option(BLENDEM_TESTS "Build the tests" ON)
+option(BLENDEM_BENCH "Build the Google Benchmark kernels" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unknown-pragmas)
+if(BLENDEM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+file(GLOB_RECURSE BLENDEM_LIB_SOURCES CONFIGURE_DEPENDS src/blendem/*.cpp)
+list(FILTER BLENDEM_LIB_SOURCES EXCLUDE REGEX ".*/app/.*")
+add_library(blendem_lib STATIC ${BLENDEM_LIB_SOURCES})
+target_include_directories(blendem_lib PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(blendem_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus spdlog::spdlog
+                                         nlohmann_json::nlohmann_json)
+configure_file(src/blendem/core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/blendem/core/version.hpp)
+
+file(GLOB BLENDEM_APP_SOURCES CONFIGURE_DEPENDS src/blendem/app/*.cpp)
+add_executable(blendem ${BLENDEM_APP_SOURCES})
+target_link_libraries(blendem PRIVATE blendem_lib CLI11::CLI11)
+
+if(BLENDEM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BLENDEM_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

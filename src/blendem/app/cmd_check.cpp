@@ -1,0 +1,68 @@
+// `blendem check`: validates a case and prints what follows from it.
+#include <cmath>
+#include <cstdio>
+
+#include "blendem/app/commands.hpp"
+#include "blendem/contact/damping.hpp"
+#include "blendem/core/constants.hpp"
+#include "blendem/io/case_error.hpp"
+#include "blendem/io/case_file.hpp"
+
+namespace blendem {
+
+int check_command(const std::string& case_file) {
+  Case c;
+  try {
+    c = load_case(case_file);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "blendem: error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  const Model& model = c.model;
+  const Material& m = model.materials.materials[0];
+  const double mass = m.mass(), k = m.stiffness, g = norm(model.gravity);
+  const bool paper = model.materials.damping_mass == DampingMass::particle;
+  const double pp_mass = paper ? mass : 0.5 * mass;
+  const double pp_eta = damping_factor_from_restitution(m.restitution) * std::sqrt(pp_mass * k);
+  const double pp_e = restitution_from_damping(k, 0.5 * mass, pp_eta);
+  std::printf("case '%s' (%s) is valid\n\n", c.name.c_str(), case_file.c_str());
+  std::printf("particles          %zu of d = %.4g mm, ρ = %.4g kg/m³\n", c.particles.count, m.diameter * 1e3,
+              m.density);
+  std::printf("particle mass      %.6g kg   (moment of inertia %.4g kg·m²)\n", mass, m.inertia());
+  std::printf("total mass         %.6g kg\n", mass * c.particles.count);
+  std::printf("damping mass mode  %s\n", paper ? "particle (the paper's: m in Eq. 14 for every contact)"
+                                               : "effective (m·m/(m+m) for particle pairs)");
+  std::printf("η particle–particle  %.6g N·s/m  (binary rebound e = %.4g)\n", pp_eta, pp_e);
+  std::printf("contact time p–p     %.6g s\n", contact_duration(k, 0.5 * mass, pp_eta));
+  for (std::size_t b = 0; b < model.bodies.size(); ++b) {
+    const Body& body = model.bodies[b];
+    const double eta = model.wall(static_cast<unsigned>(b), 0).damping_factor * std::sqrt(mass * k);
+    std::printf("η particle–wall '%s'  %.6g N·s/m  (e = %.3g, μ = %.3g, contact time %.6g s)%s\n",
+                body.name.c_str(), eta, body.restitution, body.friction, contact_duration(k, mass, eta),
+                body.motion.enabled ? "" : "");
+    if (body.motion.enabled)
+      std::printf("  turns at %.4g rpm about (%.3g, %.3g, %.3g) through (%.4g, %.4g, %.4g) m, ramp %.3g s\n",
+                  body.motion.speed * 60 / (2 * kPi), body.motion.axis.x, body.motion.axis.y, body.motion.axis.z,
+                  body.motion.axis_point.x, body.motion.axis_point.y, body.motion.axis_point.z,
+                  body.motion.ramp_time);
+  }
+  std::printf("time step          %.4g s; criterion (π/5)·√(m/k) = %.4g s (Eq. 15), ratio %.2f\n",
+              model.time_step, c.critical_time_step, model.time_step / c.critical_time_step);
+  std::printf("steps              %.0f for %.4g s\n", std::round(c.duration / model.time_step), c.duration);
+  std::printf("resting bead       overlap m·g/k = %.4g µm (%.3g%% of d)\n", mass * g / k * 1e6,
+              100 * mass * g / k / m.diameter);
+  // Bed height from the floor area of the domain at a random-packing fraction.
+  const Vec3 extent = model.domain_max - model.domain_min;
+  const double floor_area = extent.x * extent.z;
+  const double height = c.particles.count * kPi * std::pow(m.diameter, 3) / 6 / (0.6 * floor_area);
+  const double layers = height / m.diameter;
+  std::printf("bed under its weight ≈ %.3g mm high (packing 0.6 over %.4g × %.4g mm); bottom overlap ≈ %.3g µm "
+              "(%.3g%% of d)\n",
+              height * 1e3, extent.x * 1e3, extent.z * 1e3, layers * mass * g / k * 1e6,
+              100 * layers * mass * g / k / m.diameter);
+  std::printf("neighbor skin      %.4g mm, re-sort every %u rebuilds\n", model.neighbor.skin * 1e3,
+              model.neighbor.resort_every);
+  return kExitOk;
+}
+
+}  // namespace blendem

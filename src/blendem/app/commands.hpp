@@ -1,0 +1,33 @@
+#pragma once
+// The `blendem` subcommands; each returns the process exit code.
+#include <cstddef>
+#include <string>
+
+namespace blendem {
+
+// Exit codes, documented in `blendem --help`.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;    // a run stopped by a guard or an I/O failure
+inline constexpr int kExitBadInput = 2;   // a bad case file, argument or input file
+
+struct RunOptions {
+  std::string case_file, out_dir;
+  int threads = 0;
+  bool force = false, quiet = false;
+};
+int run_command(const RunOptions& options);
+
+int check_command(const std::string& case_file);
+
+struct BenchOptions {
+  std::size_t particles = 100'000;
+  int steps = 200;
+  int threads = 0;
+  std::string json_file, cache_dir;
+};
+int bench_command(const BenchOptions& options);
+
+// Applies --threads (0: OMP_NUM_THREADS or all cores); returns the count used.
+int apply_thread_count(int threads);
+
+}  // namespace blendem

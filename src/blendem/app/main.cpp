@@ -1,0 +1,68 @@
+// The blendem command line: parses arguments and hands over to a command.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+
+#include "blendem/app/commands.hpp"
+#include "blendem/core/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace blendem;
+  CLI::App app{
+      "blendem — DEM simulation of powder mixing with walls of any shape (signed distance functions).\n"
+      "Exit codes: 0 success, 1 a run stopped by a runtime guard or an I/O failure, 2 bad input.\n"
+      "Start with:  blendem check cases/default.toml   then   blendem run cases/default.toml --out out/",
+      "blendem"};
+  app.set_version_flag("--version", std::string("blendem ") + kVersion);
+  app.require_subcommand(1);
+
+  RunOptions run;
+  CLI::App* run_cmd = app.add_subcommand(
+      "run",
+      "Run a case file: place the particles, integrate for simulation.duration, and write into the output folder\n"
+      "run.log, summary.json, series.csv (time, kinetic energy, largest overlap, contacts, each body's torque,\n"
+      "power and force) and snapshots/ (binary, see docs/FORMATS.md). An existing non-empty output folder is\n"
+      "never overwritten without --force.");
+  run_cmd->add_option("case", run.case_file, "case file (TOML); every key is listed in cases/reference.toml")
+      ->required();
+  run_cmd->add_option("--out,-o", run.out_dir, "output folder (default: out/<case name>)");
+  run_cmd->add_option("--threads,-t", run.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::Range(1, 4096));
+  run_cmd->add_flag("--force", run.force, "write into an existing output folder, replacing its files");
+  run_cmd->add_flag("--quiet,-q", run.quiet, "no progress output (the log file is still written)");
+
+  std::string check_file;
+  CLI::App* check_cmd = app.add_subcommand(
+      "check",
+      "Validate a case file without running it and print the derived quantities: particle mass, damping η of\n"
+      "each kind of contact, the critical time step of Eq. 15, contact duration, and the overlap expected under\n"
+      "the bed's own weight.");
+  check_cmd->add_option("case", check_file, "case file (TOML)")->required();
+
+  BenchOptions bench;
+  CLI::App* bench_cmd = app.add_subcommand(
+      "bench",
+      "Benchmark the step on the reference bed: Table 1 beads on a 1.65 mm lattice filling a square box to\n"
+      "82.5 mm, settled under gravity (settled once and cached). Prints particle-steps/s, ns per particle-step,\n"
+      "bytes and contacts per particle, and the time of each phase of the step.");
+  bench_cmd->add_option("--particles,-n", bench.particles, "number of beads (default 100000)")
+      ->check(CLI::Range(static_cast<std::size_t>(100), static_cast<std::size_t>(20'000'000)));
+  bench_cmd->add_option("--steps,-s", bench.steps, "time steps to time (default 200)")->check(CLI::Range(1, 10'000'000));
+  bench_cmd->add_option("--threads,-t", bench.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::Range(1, 4096));
+  bench_cmd->add_option("--json", bench.json_file, "also write the figures to this JSON file");
+  bench_cmd->add_option("--cache", bench.cache_dir,
+                        "folder for the settled beds (default: $BLENDEM_CACHE or ~/.cache/blendem)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  if (*run_cmd) return run_command(run);
+  if (*check_cmd) return check_command(check_file);
+  if (*bench_cmd) return bench_command(bench);
+  return kExitBadInput;
+}

@@ -1,0 +1,37 @@
+#pragma once
+// Damping from restitution (SPEC §2, Eq. 14) and the time scales of a contact.
+#include <algorithm>
+#include <cmath>
+
+#include "blendem/core/constants.hpp"
+
+namespace blendem {
+
+// β such that η = β·√(m_eff·k) rebounds a binary collision with restitution e.
+inline double damping_factor_from_restitution(double restitution) {
+  const double ln_e = std::log(restitution);
+  return -2.0 * ln_e / std::sqrt(ln_e * ln_e + kPi * kPi);
+}
+
+// Damped angular frequency of a contact, rad/s.
+inline double damped_frequency(double stiffness, double effective_mass, double damping) {
+  const double w0 = std::sqrt(stiffness / effective_mass);
+  const double zeta = damping / (2.0 * std::sqrt(stiffness * effective_mass));
+  return w0 * std::sqrt(std::max(0.0, 1.0 - zeta * zeta));
+}
+
+// Contact duration π/ω_d, s (without the normal-force clamp).
+inline double contact_duration(double stiffness, double effective_mass, double damping) {
+  return kPi / damped_frequency(stiffness, effective_mass, damping);
+}
+
+// Restitution that damping η gives at effective mass m_eff.
+inline double restitution_from_damping(double stiffness, double effective_mass, double damping) {
+  const double zeta = damping / (2.0 * std::sqrt(stiffness * effective_mass));
+  return std::exp(-zeta * kPi / std::sqrt(1.0 - zeta * zeta));
+}
+
+// The time-step criterion of Tsuji et al. (Eq. 15): Δt ≤ (π/5)·√(m/k), s.
+inline double critical_time_step(double mass, double stiffness) { return kPi / 5.0 * std::sqrt(mass / stiffness); }
+
+}  // namespace blendem

@@ -1,0 +1,28 @@
+#include "blendem/fill/lattice.hpp"
+
+#include <cmath>
+#include <random>
+
+namespace blendem {
+
+std::vector<Vec3> lattice_positions(const LatticeSpec& spec) {
+  const Vec3 extent = spec.hi - spec.lo;
+  const auto count_along = [&](double e) { return e < 0 ? 0L : static_cast<long>(std::floor(e / spec.spacing)) + 1; };
+  const long nx = count_along(extent.x), ny = count_along(extent.y), nz = count_along(extent.z);
+  std::mt19937_64 rng(spec.seed);
+  std::uniform_real_distribution<double> jitter(-spec.jitter, spec.jitter);
+  std::vector<Vec3> out;
+  const std::size_t capacity = static_cast<std::size_t>(nx * ny * nz);
+  out.reserve(spec.max_count ? std::min(spec.max_count, capacity) : capacity);
+  for (long y = 0; y < ny; ++y)
+    for (long z = 0; z < nz; ++z)
+      for (long x = 0; x < nx; ++x) {
+        if (spec.max_count && out.size() == spec.max_count) return out;
+        Vec3 r = spec.lo + Vec3{x * spec.spacing, y * spec.spacing, z * spec.spacing};
+        if (spec.jitter > 0) r += Vec3{jitter(rng), jitter(rng), jitter(rng)};
+        out.push_back(r);
+      }
+  return out;
+}
+
+}  // namespace blendem

@@ -1,0 +1,24 @@
+#pragma once
+// Initial placement of a case's particles: a jittered lattice in a region,
+// keeping only the sites where a bead fits between the walls.
+#include <cstdint>
+
+#include "blendem/integrate/model.hpp"
+#include "blendem/integrate/state.hpp"
+
+namespace blendem {
+
+struct ParticleSpec {
+  std::size_t count = 1000;
+  Vec3 region_min, region_max;  // m, where the lattice of centres is laid
+  double spacing = 0;           // m, lattice spacing (default 1.1·d)
+  double jitter = 0;            // m, random displacement (default 0.05·d)
+  std::uint64_t seed = 1;
+  Vec3 initial_velocity;        // m/s
+};
+
+// Places spec.count beads of material 0. Throws std::runtime_error naming how
+// many fit when the region is too small.
+State place_particles(const Model& model, const ParticleSpec& spec);
+
+}  // namespace blendem

@@ -1,0 +1,145 @@
+#pragma once
+// Per-particle force kernels: plain pointers and numbers in, sums out. The
+// loops that visit the particles live in forces.cpp (and, later, in a device
+// file); these functions are what both evaluate.
+#include <cstdint>
+
+#include "blendem/contact/contact_law.hpp"
+#include "blendem/core/host_device.hpp"
+#include "blendem/particles/particle_store.hpp"
+#include "blendem/walls/body.hpp"
+#include "blendem/walls/shape.hpp"
+
+namespace blendem {
+
+struct ParticleView {
+  const std::uint16_t* type;
+  const double* radius;
+  const double* inv_mass;
+  const Vec3* position;
+  const Vec3* velocity;
+  const Vec3* angular_velocity;
+  Vec3* force;
+  Vec3* torque;
+  WallContactSlot* wall_slots;
+};
+
+struct PairTerms {
+  Vec3 force, torque;
+  std::uint32_t contacts = 0;
+  double max_overlap_fraction = 0;
+};
+
+// Sum of the contacts of particle i with its listed partners.
+BLENDEM_HD inline PairTerms pair_forces_of(std::uint32_t i, const ParticleView& p, const std::uint32_t* offsets,
+                                           const std::uint32_t* neighbors, Vec3* tangential,
+                                           const ContactLaw* pair_law, unsigned type_count,
+                                           bool particle_damping_mass, double dt) {
+  PairTerms out;
+  const Vec3 ri = p.position[i];
+  const double Ri = p.radius[i];
+  const Vec3 vi = p.velocity[i];
+  const Vec3 wi = p.angular_velocity[i];
+  for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+    const std::uint32_t j = neighbors[k];
+    const Vec3 d = ri - p.position[j];
+    const double Rj = p.radius[j];
+    const double reach = Ri + Rj;
+    const double dist2 = norm2(d);
+    if (dist2 >= reach * reach) {
+      tangential[k] = Vec3{};  // the contact opened: forget its history
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    const Vec3 n = (1.0 / dist) * d;
+    ContactGeometry g;
+    g.normal = n;
+    g.overlap = reach - dist;
+    g.relative_velocity = (vi + cross(wi, -Ri * n)) - (p.velocity[j] + cross(p.angular_velocity[j], Rj * n));
+    g.effective_mass = particle_damping_mass ? 0.5 * (1.0 / p.inv_mass[i] + 1.0 / p.inv_mass[j])
+                                             : 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+    const ContactLaw& law = pair_law[p.type[i] * type_count + p.type[j]];
+    const ContactForce f = evaluate_contact(law, g, dt, tangential[k]);
+    out.force += f.force;
+    out.torque += cross(-Ri * n, f.tangential);
+    ++out.contacts;
+    const double fraction = g.overlap / (2.0 * (Ri < Rj ? Ri : Rj));
+    if (fraction > out.max_overlap_fraction) out.max_overlap_fraction = fraction;
+  }
+  return out;
+}
+
+struct WallTerms {
+  Vec3 force, torque;
+  std::uint32_t contacts = 0;
+  std::uint32_t lost_histories = 0;
+  double max_overlap_fraction = 0;
+};
+
+// Finds the history slot of `shape` among a particle's wall slots, or claims a
+// free one; returns nullptr when all are taken.
+BLENDEM_HD inline WallContactSlot* wall_slot_for(WallContactSlot* slots, std::int32_t shape) {
+  WallContactSlot* free_slot = nullptr;
+  for (int s = 0; s < kWallSlots; ++s) {
+    if (slots[s].shape == shape) return &slots[s];
+    if (slots[s].shape == kNoShape && !free_slot) free_slot = &slots[s];
+  }
+  if (free_slot) {
+    free_slot->shape = shape;
+    free_slot->tangential_displacement = Vec3{};
+  }
+  return free_slot;
+}
+
+BLENDEM_HD inline void release_wall_slot(WallContactSlot* slots, std::int32_t shape) {
+  for (int s = 0; s < kWallSlots; ++s)
+    if (slots[s].shape == shape) {
+      slots[s].shape = kNoShape;
+      slots[s].tangential_displacement = Vec3{};
+    }
+}
+
+// Contacts of particle i with every shape of one body at pose `pose`. Adds the
+// body's share of the load into `load`.
+template <class Load>
+BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, const Shape* shapes,
+                                      unsigned first_shape, unsigned shape_count, const BodyPose& pose,
+                                      bool moving, const ContactLaw& law, double dt, WallTerms& out, Load& load) {
+  const Vec3 r = p.position[i];
+  const double R = p.radius[i];
+  WallContactSlot* slots = p.wall_slots + static_cast<std::size_t>(i) * kWallSlots;
+  const Vec3 r_body = moving ? transpose_times(pose.rotation, r - pose.axis_point) + pose.axis_point : r;
+  for (unsigned s = first_shape; s < first_shape + shape_count; ++s) {
+    const DistanceSample sample = sample_shape(shapes[s], r_body);
+    if (sample.distance >= R) {
+      release_wall_slot(slots, static_cast<std::int32_t>(s));
+      continue;
+    }
+    const double glen = norm(sample.gradient);
+    Vec3 n = (1.0 / glen) * sample.gradient;
+    if (moving) n = pose.rotation * n;
+    const Vec3 contact_point = r - sample.distance * n;
+    const Vec3 arm = contact_point - pose.axis_point;
+    const Vec3 wall_velocity = moving ? cross(pose.angular_velocity, arm) : Vec3{};
+    ContactGeometry g;
+    g.normal = n;
+    g.overlap = R - sample.distance;
+    g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -R * n)) - wall_velocity;
+    g.effective_mass = 1.0 / p.inv_mass[i];
+    WallContactSlot* slot = wall_slot_for(slots, static_cast<std::int32_t>(s));
+    Vec3 scratch;
+    Vec3& spring = slot ? slot->tangential_displacement : scratch;
+    if (!slot) ++out.lost_histories;
+    const ContactForce f = evaluate_contact(law, g, dt, spring);
+    out.force += f.force;
+    out.torque += cross(-R * n, f.tangential);
+    ++out.contacts;
+    const double fraction = g.overlap / (2.0 * R);
+    if (fraction > out.max_overlap_fraction) out.max_overlap_fraction = fraction;
+    load.force -= f.force;
+    load.torque += dot(cross(arm, f.force), pose.axis);
+    load.power += dot(f.force, wall_velocity);
+  }
+}
+
+}  // namespace blendem

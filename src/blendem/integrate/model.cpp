@@ -1,0 +1,29 @@
+#include "blendem/integrate/model.hpp"
+
+#include <limits>
+
+namespace blendem {
+
+void Model::build_contact_laws() {
+  materials.build_pair_laws();
+  wall_law.clear();
+  for (const Body& body : bodies)
+    for (const Material& m : materials.materials)
+      wall_law.push_back(wall_contact_law(m, body.restitution, body.friction, materials.clamp_normal));
+}
+
+unsigned Model::body_of_shape(unsigned shape) const {
+  for (unsigned b = 0; b < bodies.size(); ++b)
+    if (shape >= bodies[b].first_shape && shape < bodies[b].first_shape + bodies[b].shape_count) return b;
+  return static_cast<unsigned>(bodies.size());
+}
+
+double body_distance_at_rest(const Model& model, unsigned body, Vec3 r_world) {
+  const Body& b = model.bodies[body];
+  double phi = std::numeric_limits<double>::infinity();
+  for (unsigned s = b.first_shape; s < b.first_shape + b.shape_count; ++s)
+    phi = std::min(phi, sample_shape(model.shapes[s], r_world).distance);
+  return phi;
+}
+
+}  // namespace blendem

@@ -1,0 +1,48 @@
+#pragma once
+// The model: everything a case fixes before the run (materials, bodies and
+// their shapes, Δt, gravity, neighbor and guard settings). Kernels read it by
+// const reference; it never changes during a run.
+#include <string>
+#include <vector>
+
+#include "blendem/particles/material.hpp"
+#include "blendem/walls/body.hpp"
+
+namespace blendem {
+
+struct NeighborSettings {
+  double skin = 0.15e-3;        // m, extra reach of the list beyond contact
+  unsigned resort_every = 20;   // re-sort the particles every this many rebuilds (0: never)
+};
+
+// Runtime guards: the step stops with a diagnostic when one trips.
+struct GuardSettings {
+  double max_overlap_fraction = 0.2;  // of the smaller diameter in the contact
+  double max_speed = 50;              // m/s
+};
+
+struct Model {
+  MaterialTable materials;
+  std::vector<Shape> shapes;              // body frame; bodies own ranges of it
+  std::vector<Body> bodies;
+  std::vector<ContactLaw> wall_law;       // [body * material count + type]
+  double time_step = 1e-5;                // s
+  Vec3 gravity{0, -9.81, 0};              // m/s²
+  NeighborSettings neighbor;
+  GuardSettings guards;
+  Vec3 domain_min, domain_max;            // m, where the cell grid lies
+
+  const ContactLaw& wall(unsigned body, unsigned type) const {
+    return wall_law[body * materials.count() + type];
+  }
+  // Fills wall_law and the pair laws from materials and bodies; call after
+  // changing either.
+  void build_contact_laws();
+  // The shape index that owns a global shape index.
+  unsigned body_of_shape(unsigned shape) const;
+};
+
+// Signed distance of the union of a body's shapes (minimum), world frame, at rest.
+double body_distance_at_rest(const Model& model, unsigned body, Vec3 r_world);
+
+}  // namespace blendem

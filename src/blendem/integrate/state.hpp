@@ -1,0 +1,80 @@
+#pragma once
+// The state: everything that changes during a run. Together with the model it
+// determines the next step completely (this is what a checkpoint holds).
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include "blendem/neighbor/cell_grid.hpp"
+#include "blendem/neighbor/verlet_list.hpp"
+#include "blendem/particles/particle_store.hpp"
+#include "blendem/walls/body.hpp"
+
+namespace blendem {
+
+// What the walls of one body felt in the last force evaluation.
+struct BodyLoad {
+  Vec3 force;         // N, exerted by the particles on the body
+  double torque = 0;  // N·m, exerted by the body on the particles about its axis
+  double power = 0;   // W, rate of work of the body on the particles
+  BodyLoad& operator+=(const BodyLoad& o) {
+    force += o.force;
+    torque += o.torque;
+    power += o.power;
+    return *this;
+  }
+};
+
+// Per-block partial results, so that diagnostics are thread-count independent.
+struct BlockDiagnostics {
+  std::uint64_t pair_entries_in_contact = 0;  // each pair counted from both sides
+  std::uint64_t wall_contacts = 0;
+  std::uint64_t lost_wall_histories = 0;     // more wall contacts than slots
+  double max_overlap_fraction = 0;
+  std::uint32_t max_overlap_particle = 0;    // array index
+  double max_speed2 = 0;
+  std::uint32_t fastest_particle = 0;
+  bool found_nan = false;
+  std::uint32_t nan_particle = 0;
+};
+
+struct StepDiagnostics {
+  std::uint64_t contacts = 0;       // particle–particle pairs in contact
+  std::uint64_t wall_contacts = 0;
+  std::uint64_t lost_wall_histories = 0;
+  double max_overlap_fraction = 0;  // of diameter
+  std::uint32_t max_overlap_particle = 0;
+  double max_speed = 0;             // m/s
+  std::uint32_t fastest_particle = 0;
+  bool found_nan = false;
+  std::uint32_t nan_particle = 0;
+};
+
+enum Phase { kPhaseIntegrate, kPhaseNeighbor, kPhasePairForces, kPhaseWallForces, kPhaseChecks, kPhaseCount };
+inline constexpr const char* kPhaseNames[kPhaseCount] = {"integration", "neighbor build", "particle-particle forces",
+                                                         "particle-wall forces", "checks"};
+
+struct PhaseTimers {
+  std::array<double, kPhaseCount> seconds{};
+};
+
+struct State {
+  double time = 0;           // s
+  std::uint64_t step = 0;
+  ParticleStore particles;
+  NeighborList neighbors;
+  CellGrid grid;
+  std::uint64_t rebuilds = 0;
+  std::vector<BodyPose> poses;    // at `time`
+  std::vector<BodyLoad> loads;    // of the last force evaluation
+  StepDiagnostics diagnostics;    // of the last force evaluation
+  bool initialized = false;
+
+  // Scratch, sized once; kernels write their block partials here.
+  std::vector<BlockDiagnostics> block_diagnostics;
+  std::vector<BodyLoad> block_loads;  // [block * body count + body]
+  PhaseTimers timers;
+};
+
+}  // namespace blendem

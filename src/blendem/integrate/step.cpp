@@ -1,0 +1,266 @@
+#include "blendem/integrate/step.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "blendem/core/reduce.hpp"
+#include "blendem/integrate/force_kernels.hpp"
+#include "blendem/neighbor/rebuild_policy.hpp"
+
+namespace blendem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct PhaseTimer {
+  PhaseTimers& timers;
+  Phase phase;
+  Clock::time_point start = Clock::now();
+  ~PhaseTimer() { timers.seconds[phase] += std::chrono::duration<double>(Clock::now() - start).count(); }
+};
+
+ParticleView view_of(ParticleStore& p) {
+  return {p.type.data(),     p.radius.data(),           p.inv_mass.data(), p.position.data(), p.velocity.data(),
+          p.angular_velocity.data(), p.force.data(), p.torque.data(),   p.wall_slots.data()};
+}
+
+std::ptrdiff_t blocks_of(std::size_t n) { return static_cast<std::ptrdiff_t>(reduce_block_count(n)); }
+
+// v += (dt/2)·a and ω += (dt/2)·α; with `drift`, then x += dt·v.
+void kick(const Model& model, State& state, bool drift) {
+  ParticleStore& p = state.particles;
+  const double half = 0.5 * model.time_step;
+  const double dt = model.time_step;
+  const Vec3 g = model.gravity;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    p.velocity[i] += half * (p.inv_mass[i] * p.force[i] + g);
+    p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
+    if (drift) p.position[i] += dt * p.velocity[i];
+  }
+}
+
+void update_poses(const Model& model, State& state) {
+  state.poses.resize(model.bodies.size());
+  for (std::size_t b = 0; b < model.bodies.size(); ++b) state.poses[b] = body_pose(model.bodies[b], state.time);
+}
+
+void pair_forces(const Model& model, State& state) {
+  ParticleStore& p = state.particles;
+  const ParticleView view = view_of(p);
+  const std::size_t n = p.size();
+  const bool particle_mass = model.materials.damping_mass == DampingMass::particle;
+  const unsigned types = static_cast<unsigned>(model.materials.count());
+  const ContactLaw* laws = model.materials.pair_law.data();
+  NeighborList& list = state.neighbors;
+  const double dt = model.time_step;
+#pragma omp parallel for schedule(dynamic, 4)
+  for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
+    BlockDiagnostics& diag = state.block_diagnostics[b];
+    diag = BlockDiagnostics{};
+    const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
+    for (std::size_t i = b * kReduceBlock; i < end; ++i) {
+      const PairTerms t = pair_forces_of(static_cast<std::uint32_t>(i), view, list.offsets.data(),
+                                         list.neighbors.data(), list.tangential.data(), laws, types,
+                                         particle_mass, dt);
+      p.force[i] = t.force;
+      p.torque[i] = t.torque;
+      diag.pair_entries_in_contact += t.contacts;
+      if (t.max_overlap_fraction > diag.max_overlap_fraction) {
+        diag.max_overlap_fraction = t.max_overlap_fraction;
+        diag.max_overlap_particle = static_cast<std::uint32_t>(i);
+      }
+    }
+  }
+}
+
+void wall_forces(const Model& model, State& state) {
+  ParticleStore& p = state.particles;
+  const ParticleView view = view_of(p);
+  const std::size_t n = p.size();
+  const std::size_t bodies = model.bodies.size();
+  const double dt = model.time_step;
+#pragma omp parallel for schedule(dynamic, 4)
+  for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
+    BlockDiagnostics& diag = state.block_diagnostics[b];
+    BodyLoad* loads = state.block_loads.data() + b * bodies;
+    for (std::size_t k = 0; k < bodies; ++k) loads[k] = BodyLoad{};
+    const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
+    for (std::size_t i = b * kReduceBlock; i < end; ++i) {
+      WallTerms t;
+      for (std::size_t k = 0; k < bodies; ++k) {
+        const Body& body = model.bodies[k];
+        wall_forces_of(static_cast<std::uint32_t>(i), view, model.shapes.data(), body.first_shape,
+                       body.shape_count, state.poses[k], body.motion.enabled, model.wall(k, p.type[i]), dt, t,
+                       loads[k]);
+      }
+      p.force[i] += t.force;
+      p.torque[i] += t.torque;
+      diag.wall_contacts += t.contacts;
+      diag.lost_wall_histories += t.lost_histories;
+      if (t.max_overlap_fraction > diag.max_overlap_fraction) {
+        diag.max_overlap_fraction = t.max_overlap_fraction;
+        diag.max_overlap_particle = static_cast<std::uint32_t>(i);
+      }
+    }
+  }
+}
+
+// Finds NaN and the fastest particle, block by block.
+void scan_velocities(State& state) {
+  const ParticleStore& p = state.particles;
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
+    BlockDiagnostics& diag = state.block_diagnostics[b];
+    diag.max_speed2 = 0;
+    diag.found_nan = false;
+    const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
+    for (std::size_t i = b * kReduceBlock; i < end; ++i) {
+      const double v2 = norm2(p.velocity[i]);
+      const double sum = v2 + norm2(p.position[i]) + norm2(p.angular_velocity[i]);
+      if (!std::isfinite(sum) && !diag.found_nan) {
+        diag.found_nan = true;
+        diag.nan_particle = static_cast<std::uint32_t>(i);
+      }
+      if (v2 > diag.max_speed2) {
+        diag.max_speed2 = v2;
+        diag.fastest_particle = static_cast<std::uint32_t>(i);
+      }
+    }
+  }
+}
+
+void gather_diagnostics(const Model& model, State& state) {
+  StepDiagnostics d;
+  std::uint64_t entries = 0;
+  double max_speed2 = 0;
+  for (const BlockDiagnostics& b : state.block_diagnostics) {
+    entries += b.pair_entries_in_contact;
+    d.wall_contacts += b.wall_contacts;
+    d.lost_wall_histories += b.lost_wall_histories;
+    if (b.max_overlap_fraction > d.max_overlap_fraction) {
+      d.max_overlap_fraction = b.max_overlap_fraction;
+      d.max_overlap_particle = b.max_overlap_particle;
+    }
+    if (b.max_speed2 > max_speed2) {
+      max_speed2 = b.max_speed2;
+      d.fastest_particle = b.fastest_particle;
+    }
+    if (b.found_nan && !d.found_nan) {
+      d.found_nan = true;
+      d.nan_particle = b.nan_particle;
+    }
+  }
+  d.contacts = entries / 2;
+  d.max_speed = std::sqrt(max_speed2);
+  state.diagnostics = d;
+  const std::size_t bodies = model.bodies.size();
+  state.loads.assign(bodies, BodyLoad{});
+  for (std::size_t b = 0; b < state.block_diagnostics.size(); ++b)
+    for (std::size_t k = 0; k < bodies; ++k) state.loads[k] += state.block_loads[b * bodies + k];
+}
+
+std::string describe_particle(const State& state, std::uint32_t i) {
+  const ParticleStore& p = state.particles;
+  std::ostringstream out;
+  out.precision(6);
+  out << "particle id " << p.id[i] << " at (" << p.position[i].x << ", " << p.position[i].y << ", "
+      << p.position[i].z << ") m, velocity (" << p.velocity[i].x << ", " << p.velocity[i].y << ", "
+      << p.velocity[i].z << ") m/s, step " << state.step << ", t = " << state.time << " s";
+  return out.str();
+}
+
+void check_guards(const Model& model, const State& state) {
+  const StepDiagnostics& d = state.diagnostics;
+  if (d.found_nan) throw StepFault("non-finite value: " + describe_particle(state, d.nan_particle));
+  if (d.max_speed > model.guards.max_speed) {
+    std::ostringstream out;
+    out << "speed " << d.max_speed << " m/s above the limit " << model.guards.max_speed
+        << " m/s (guards.max_speed): " << describe_particle(state, d.fastest_particle);
+    throw StepFault(out.str());
+  }
+  if (d.max_overlap_fraction > model.guards.max_overlap_fraction) {
+    std::ostringstream out;
+    out << "overlap of " << 100 * d.max_overlap_fraction << "% of the diameter, above the limit of "
+        << 100 * model.guards.max_overlap_fraction << "% (guards.max_overlap): "
+        << describe_particle(state, d.max_overlap_particle)
+        << "; the time step may be too large or a wall moves too fast";
+    throw StepFault(out.str());
+  }
+}
+
+}  // namespace
+
+void compute_forces(const Model& model, State& state) {
+  {
+    PhaseTimer t{state.timers, kPhasePairForces};
+    pair_forces(model, state);
+  }
+  {
+    PhaseTimer t{state.timers, kPhaseWallForces};
+    wall_forces(model, state);
+  }
+}
+
+void initialize(const Model& model, State& state) {
+  const std::size_t n = state.particles.size();
+  if (model.materials.count() == 0) throw std::invalid_argument("no material");
+  if (model.wall_law.size() != model.bodies.size() * model.materials.count())
+    throw std::invalid_argument("contact laws not built (Model::build_contact_laws)");
+  for (std::size_t i = 0; i < n; ++i)
+    if (state.particles.type[i] >= model.materials.count()) throw std::invalid_argument("particle type out of range");
+  state.block_diagnostics.assign(reduce_block_count(n), BlockDiagnostics{});
+  state.block_loads.assign(reduce_block_count(n) * model.bodies.size(), BodyLoad{});
+  double max_radius = 0;
+  for (double r : state.particles.radius) max_radius = std::max(max_radius, r);
+  state.grid.configure(model.domain_min, model.domain_max, 2 * max_radius + model.neighbor.skin);
+  update_poses(model, state);
+  {
+    PhaseTimer t{state.timers, kPhaseNeighbor};
+    maintain_neighbors(state.particles, state.grid, state.neighbors, model.neighbor.skin, model.neighbor.resort_every,
+                       state.rebuilds, true);
+  }
+  compute_forces(model, state);
+  scan_velocities(state);
+  gather_diagnostics(model, state);
+  state.initialized = true;
+}
+
+void step(const Model& model, State& state) {
+  if (!state.initialized) initialize(model, state);
+  {
+    PhaseTimer t{state.timers, kPhaseIntegrate};
+    kick(model, state, true);
+  }
+  ++state.step;
+  state.time = static_cast<double>(state.step) * model.time_step;
+  update_poses(model, state);
+  {
+    PhaseTimer t{state.timers, kPhaseNeighbor};
+    maintain_neighbors(state.particles, state.grid, state.neighbors, model.neighbor.skin, model.neighbor.resort_every,
+                       state.rebuilds, false);
+  }
+  compute_forces(model, state);
+  {
+    PhaseTimer t{state.timers, kPhaseIntegrate};
+    kick(model, state, false);
+  }
+  {
+    PhaseTimer t{state.timers, kPhaseChecks};
+    scan_velocities(state);
+    gather_diagnostics(model, state);
+    check_guards(model, state);
+  }
+}
+
+double kinetic_energy(const State& state) {
+  const ParticleStore& p = state.particles;
+  return deterministic_sum<double>(p.size(), [&](std::size_t i) {
+    return 0.5 * (norm2(p.velocity[i]) / p.inv_mass[i] + norm2(p.angular_velocity[i]) / p.inv_inertia[i]);
+  });
+}
+
+}  // namespace blendem

@@ -1,0 +1,31 @@
+#pragma once
+// One time step, and the set-up before the first one.
+#include <stdexcept>
+#include <string>
+
+#include "blendem/integrate/model.hpp"
+#include "blendem/integrate/state.hpp"
+
+namespace blendem {
+
+// Thrown when a runtime guard trips (NaN, runaway speed, overlap too deep).
+// The state is left as it was at the failing step, for the diagnostic.
+struct StepFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Checks the model against the state, sizes the scratch, builds the neighbor
+// list and evaluates the forces at the current time, so that `step` can start.
+void initialize(const Model& model, State& state);
+
+// Advances the state by model.time_step with velocity Verlet:
+// half kick, drift, (rebuild), forces, half kick, checks.
+void step(const Model& model, State& state);
+
+// The force evaluation alone (pairs then walls) at the current positions.
+void compute_forces(const Model& model, State& state);
+
+// Kinetic energy (translation + rotation), J; the same on any thread count.
+double kinetic_energy(const State& state);
+
+}  // namespace blendem

@@ -1,0 +1,197 @@
+#include "blendem/io/case_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "blendem/contact/damping.hpp"
+#include "blendem/io/case_table.hpp"
+#include "blendem/walls/shape_builders.hpp"
+
+namespace blendem {
+namespace {
+
+constexpr Range kRestitution{0, 1, true, false};  // e in (0, 1]
+constexpr double kInf = 1e300;
+
+Material read_material(CaseTable& t, MaterialTable& table) {
+  Material m;
+  m.name = t.text("name", "glass");
+  m.diameter = t.quantity("diameter", dim::length, m.diameter, positive());
+  m.density = t.quantity("density", dim::density, m.density, positive());
+  m.stiffness = t.quantity("stiffness", dim::stiffness, m.stiffness, positive());
+  m.restitution = t.number("restitution", m.restitution, kRestitution);
+  m.friction = t.number("friction", m.friction, non_negative());
+  m.wall_restitution = t.number("wall_restitution", m.wall_restitution, kRestitution);
+  m.wall_friction = t.number("wall_friction", m.wall_friction, non_negative());
+  table.damping_mass =
+      t.choice("damping_mass", "effective", {"effective", "particle"}) == "particle" ? DampingMass::particle
+                                                                                      : DampingMass::effective;
+  table.clamp_normal = t.boolean("normal_force_clamp", true);
+  t.finish();
+  return m;
+}
+
+struct Bounds {
+  Vec3 lo{kInf, kInf, kInf}, hi{-kInf, -kInf, -kInf};
+  bool finite = false;
+  void add(Vec3 a, Vec3 b) {
+    lo = {std::min(lo.x, a.x), std::min(lo.y, a.y), std::min(lo.z, a.z)};
+    hi = {std::max(hi.x, b.x), std::max(hi.y, b.y), std::max(hi.z, b.z)};
+    finite = true;
+  }
+};
+
+Vec3 unit_vector(CaseTable& t, const std::string& key, Vec3 fallback) {
+  const Vec3 v = t.vector(key, dim::none, fallback);
+  if (!(norm(v) > 0)) t.fail(key, "must be a non-zero vector");
+  return (1.0 / norm(v)) * v;
+}
+
+void read_shape(CaseTable& t, std::vector<Shape>& shapes, Bounds& bounds) {
+  const std::string type =
+      t.choice("type", "", {"box_interior", "half_space", "cylinder_interior", "cylinder_exterior", "capsule"});
+  if (type == "box_interior") {
+    const Vec3 lo = t.vector("min", dim::length, {});
+    const Vec3 hi = t.vector("max", dim::length, {});
+    if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z)) t.fail("max", "must exceed min in x, y and z");
+    for (const Shape& s : box_interior(lo, hi)) shapes.push_back(s);
+    bounds.add(lo, hi);
+  } else if (type == "half_space") {
+    shapes.push_back(half_space(t.vector("point", dim::length, {}), unit_vector(t, "normal", {0, 1, 0})));
+  } else if (type == "capsule") {
+    const Vec3 a = t.vector("a", dim::length, {}), b = t.vector("b", dim::length, {});
+    const double r = t.quantity("radius", dim::length, 0, positive());
+    shapes.push_back(capsule(a, b, r));
+    bounds.add({std::min(a.x, b.x) - r, std::min(a.y, b.y) - r, std::min(a.z, b.z) - r},
+               {std::max(a.x, b.x) + r, std::max(a.y, b.y) + r, std::max(a.z, b.z) + r});
+  } else {
+    const Vec3 p = t.vector("point", dim::length, {});
+    const Vec3 axis = unit_vector(t, "axis", {0, 0, 1});
+    const double r = t.quantity("radius", dim::length, 0, positive());
+    shapes.push_back(type == "cylinder_interior" ? cylinder_interior(p, axis, r) : cylinder_exterior(p, axis, r));
+  }
+  t.finish();
+}
+
+void read_body(CaseTable& t, Model& model, const Material& material, Bounds& domain) {
+  std::vector<Shape> shapes;
+  Bounds bounds;
+  const std::string name = t.text("name", "body" + std::to_string(model.bodies.size()));
+  for (CaseTable& s : t.array_of_tables("shape")) read_shape(s, shapes, bounds);
+  if (shapes.empty()) t.fail("", "a body needs at least one [[body.shape]]");
+  if (auto lo = t.optional_vector("bounds_min", dim::length)) {
+    const Vec3 hi = t.vector("bounds_max", dim::length, {});
+    bounds = Bounds{};
+    bounds.add(*lo, hi);
+  } else if (t.has("bounds_max")) {
+    t.fail("bounds_max", "give bounds_min too");
+  }
+  if (!bounds.finite)
+    t.fail("", "body '" + name + "' has only unbounded shapes; give bounds_min and bounds_max (m) for the domain");
+  const unsigned b = add_body(model, name, shapes, bounds.lo, bounds.hi);
+  Body& body = model.bodies[b];
+  body.restitution = t.number("restitution", material.wall_restitution, kRestitution);
+  body.friction = t.number("friction", material.wall_friction, non_negative());
+  body.is_container = t.boolean("container", false);
+  if (auto r = t.subtable("rotation")) {
+    RotationMotion& m = body.motion;
+    m.enabled = true;
+    m.axis_point = r->vector("axis_point", dim::length, {});
+    m.axis = unit_vector(*r, "axis", {0, 0, 1});
+    m.speed = r->quantity("speed", dim::angular_velocity, 0);
+    m.ramp_time = r->quantity("ramp", dim::time, 0, non_negative());
+    m.start_time = r->quantity("start", dim::time, 0, non_negative());
+    r->finish();
+  }
+  domain.add(bounds.lo, bounds.hi);
+  t.finish();
+}
+
+}  // namespace
+
+Case load_case(const std::string& file) {
+  const toml::table root_table = parse_case_file(file);
+  CaseTable root(root_table, "", file);
+  Case c;
+  c.file = file;
+  c.name = root.text("name", std::filesystem::path(file).stem().string());
+  Model& model = c.model;
+
+  Material material;
+  if (auto t = root.subtable("material")) material = read_material(*t, model.materials);
+  model.materials.materials = {material};
+  const double d = material.diameter;
+
+  auto sim = root.subtable("simulation");
+  double dt = 1e-5;
+  bool allow_large_dt = false;
+  if (sim) {
+    dt = sim->quantity("time_step", dim::time, dt, positive());
+    allow_large_dt = sim->boolean("allow_large_time_step", false);
+    c.duration = sim->quantity("duration", dim::time, c.duration, positive());
+    model.gravity = sim->vector("gravity", dim::acceleration, model.gravity);
+  }
+  model.time_step = dt;
+  c.critical_time_step = critical_time_step(material.mass(), material.stiffness);
+  if (dt > c.critical_time_step && !allow_large_dt) {
+    std::ostringstream out;
+    out.precision(3);
+    out << "time step " << dt << " s exceeds the criterion (π/5)·√(m/k) = " << c.critical_time_step
+        << " s (Eq. 15); set simulation.allow_large_time_step = true to run it anyway";
+    if (sim) sim->fail("time_step", out.str());
+    root.fail("simulation", out.str() + " (the default time step is 1e-5 s)");
+  }
+  if (c.duration / dt > 1e12) sim->fail("duration", "needs more than 10¹² steps");
+  if (sim) sim->finish();
+
+  model.neighbor.skin = 0.1 * d;
+  if (auto t = root.subtable("neighbor")) {
+    model.neighbor.skin = t->quantity("skin", dim::length, model.neighbor.skin, positive());
+    model.neighbor.resort_every = static_cast<unsigned>(t->integer("resort_every", 20, 0, 1000000));
+    t->finish();
+  }
+  if (auto t = root.subtable("guards")) {
+    model.guards.max_overlap_fraction = t->number("max_overlap", model.guards.max_overlap_fraction, {0, 1, true, false});
+    model.guards.max_speed = t->quantity("max_speed", dim::velocity, model.guards.max_speed, positive());
+    t->finish();
+  }
+  if (auto t = root.subtable("output")) {
+    c.output.series_interval = t->quantity("series_interval", dim::time, c.output.series_interval, positive());
+    c.output.snapshot_interval = t->quantity("snapshot_interval", dim::time, 0, non_negative());
+    c.output.log_interval = t->quantity("log_interval", dim::time, c.output.log_interval, positive());
+    t->finish();
+  }
+
+  Bounds domain;
+  for (CaseTable& b : root.array_of_tables("body")) read_body(b, model, material, domain);
+  if (model.bodies.empty()) root.fail("", "the case has no [[body]]: particles would fall forever");
+
+  ParticleSpec& p = c.particles;
+  auto pt = root.subtable("particles");
+  if (!pt) root.fail("", "the case has no [particles] table");
+  p.count = static_cast<std::size_t>(pt->integer("count", 1000, 1, 50'000'000));
+  p.region_min = pt->vector("region_min", dim::length, domain.lo);
+  p.region_max = pt->vector("region_max", dim::length, domain.hi);
+  if (!(p.region_max.x > p.region_min.x && p.region_max.y > p.region_min.y && p.region_max.z > p.region_min.z))
+    pt->fail("region_max", "must exceed region_min in x, y and z");
+  p.spacing = pt->quantity("spacing", dim::length, 1.1 * d, positive());
+  if (p.spacing < d) pt->fail("spacing", "must be at least the particle diameter, or beads start overlapping");
+  p.jitter = pt->quantity("jitter", dim::length, 0.05 * d, non_negative());
+  if (2 * p.jitter > p.spacing - d) pt->fail("jitter", "must be below (spacing − diameter)/2, or beads may overlap");
+  p.seed = static_cast<std::uint64_t>(pt->integer("seed", 1, 0, 1LL << 62));
+  p.initial_velocity = pt->vector("initial_velocity", dim::velocity, {});
+  pt->finish();
+  domain.add(p.region_min, p.region_max);
+
+  // Pad the domain so that beads at the walls are in interior cells.
+  const Vec3 pad{2 * d, 2 * d, 2 * d};
+  model.domain_min = domain.lo - pad;
+  model.domain_max = domain.hi + pad;
+  root.finish();
+  model.build_contact_laws();
+  return c;
+}
+
+}  // namespace blendem

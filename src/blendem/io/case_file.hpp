@@ -1,0 +1,30 @@
+#pragma once
+// A case file (TOML) turned into a model and the run's settings, with every key
+// checked. The keys, defaults and units are listed in cases/reference.toml.
+#include <string>
+
+#include "blendem/fill/placement.hpp"
+#include "blendem/integrate/model.hpp"
+
+namespace blendem {
+
+struct OutputSettings {
+  double series_interval = 1e-3;    // s of simulated time between time-series rows
+  double snapshot_interval = 0;     // s of simulated time between snapshots; 0: only the last
+  double log_interval = 10;         // s of wall-clock between log lines without a terminal
+};
+
+struct Case {
+  std::string file;       // as given
+  std::string name;
+  Model model;
+  ParticleSpec particles;
+  OutputSettings output;
+  double duration = 0.1;  // s of simulated time
+  double critical_time_step = 0;  // s, Eq. 15 for the smallest particle
+};
+
+// Reads and checks `file`; throws InputError naming file, line and key.
+Case load_case(const std::string& file);
+
+}  // namespace blendem

@@ -1,0 +1,67 @@
+#pragma once
+// Checked access to one table of a case file. Every read names its key, its
+// unit and its range; `finish` rejects any key that nobody read (a typo).
+// Errors are InputError with "FILE:LINE: section.key: problem".
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "blendem/core/units.hpp"
+#include "blendem/core/vec3.hpp"
+#include "blendem/io/case_error.hpp"
+
+namespace blendem {
+
+struct Range {
+  double min = -1e300, max = 1e300;
+  bool min_open = false, max_open = false;  // open: the bound itself is excluded
+};
+inline Range positive() { return {0, 1e300, true, false}; }
+inline Range non_negative() { return {0, 1e300, false, false}; }
+
+class CaseTable {
+ public:
+  CaseTable(const toml::table& table, std::string path, std::string file);
+
+  // A physical quantity: a bare number (SI) or a string with a unit.
+  double quantity(const std::string& key, Dimension dimension, double fallback, Range range = {});
+  std::optional<double> optional_quantity(const std::string& key, Dimension dimension, Range range = {});
+  double number(const std::string& key, double fallback, Range range = {});
+  long long integer(const std::string& key, long long fallback, long long min, long long max);
+  bool boolean(const std::string& key, bool fallback);
+  std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed);
+  std::string text(const std::string& key, const std::string& fallback);
+  // A 3-vector of quantities: [x, y, z], each a number or a string with unit.
+  Vec3 vector(const std::string& key, Dimension dimension, Vec3 fallback);
+  std::optional<Vec3> optional_vector(const std::string& key, Dimension dimension);
+  bool has(const std::string& key) const { return table_.contains(key); }
+
+  std::optional<CaseTable> subtable(const std::string& key);
+  std::vector<CaseTable> array_of_tables(const std::string& key);
+
+  // Throws for any key that was not read.
+  void finish() const;
+
+  // An error about `key` of this table (or the table itself when key is empty).
+  [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
+  const std::string& path() const { return path_; }
+
+ private:
+  const toml::node* node(const std::string& key);
+  double to_quantity(const toml::node& n, const std::string& key, Dimension dimension);
+  void check_range(const std::string& key, double value, Range range, Dimension dimension) const;
+  std::string where(const toml::node* n) const;
+  std::string full_key(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  const toml::table& table_;
+  std::string path_, file_;
+  std::set<std::string> read_;
+};
+
+// Parses a case file; syntax errors become InputError with file and line.
+toml::table parse_case_file(const std::string& file);
+
+}  // namespace blendem

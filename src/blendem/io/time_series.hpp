@@ -1,0 +1,22 @@
+#pragma once
+// The CSV time series of a run: one row per output interval.
+#include <fstream>
+#include <string>
+
+#include "blendem/integrate/model.hpp"
+#include "blendem/integrate/state.hpp"
+
+namespace blendem {
+
+class TimeSeriesWriter {
+ public:
+  // Creates (truncates) `path` and writes the header. Throws on failure.
+  TimeSeriesWriter(const std::string& path, const Model& model);
+  void append(const Model& model, const State& state, double kinetic_energy, std::size_t leaks);
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+};
+
+}  // namespace blendem

@@ -1,0 +1,58 @@
+#include "blendem/neighbor/cell_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace blendem {
+
+void CellGrid::configure(Vec3 lo, Vec3 hi, double min_cell) {
+  const Vec3 extent = hi - lo;
+  // Cap the cell count so that a huge, sparse domain cannot exhaust memory.
+  constexpr double kMaxCells = 64.0 * 1024 * 1024;
+  double size = min_cell;
+  while ((std::floor(extent.x / size) + 1) * (std::floor(extent.y / size) + 1) * (std::floor(extent.z / size) + 1) >
+         kMaxCells)
+    size *= 1.25;
+  cell_size = size;
+  origin = lo;
+  nx = std::max(1, static_cast<int>(std::floor(extent.x / size)));
+  ny = std::max(1, static_cast<int>(std::floor(extent.y / size)));
+  nz = std::max(1, static_cast<int>(std::floor(extent.z / size)));
+  // Cells are at least `size` wide; stretch them to cover the domain exactly.
+  cell_size = std::max({extent.x / nx, extent.y / ny, extent.z / nz, size});
+  cell_start.assign(cell_count() + 1, 0);
+}
+
+std::uint32_t CellGrid::cell_index(Vec3 r) const {
+  const double inv = 1.0 / cell_size;
+  auto clamp_cell = [](double v, int n) {
+    if (!(v >= 0)) return 0;  // also NaN
+    const int c = static_cast<int>(v);
+    return c >= n ? n - 1 : c;
+  };
+  const int cx = clamp_cell((r.x - origin.x) * inv, nx);
+  const int cy = clamp_cell((r.y - origin.y) * inv, ny);
+  const int cz = clamp_cell((r.z - origin.z) * inv, nz);
+  return static_cast<std::uint32_t>((cz * ny + cy) * nx + cx);
+}
+
+void CellGrid::assign(std::span<const Vec3> positions) {
+  const std::size_t n = positions.size();
+  cell_of.resize(n);
+  particles.resize(n);
+  std::fill(cell_start.begin(), cell_start.end(), 0u);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) cell_of[i] = cell_index(positions[i]);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start[cell_of[i] + 1];
+  for (std::size_t c = 0; c < cell_count(); ++c) cell_start[c + 1] += cell_start[c];
+  // Stable fill: within a cell, particles keep their index order.
+  std::vector<std::uint32_t> cursor(cell_start.begin(), cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) particles[cursor[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+std::size_t CellGrid::bytes() const {
+  return (cell_start.capacity() + particles.capacity() + cell_of.capacity()) * sizeof(std::uint32_t);
+}
+
+}  // namespace blendem

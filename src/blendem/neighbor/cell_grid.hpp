@@ -1,0 +1,30 @@
+#pragma once
+// A uniform grid of cubic cells over the domain, filled by a stable counting
+// sort. Its order (cell by cell) is also the order in which particles are
+// re-sorted for memory locality.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "blendem/core/vec3.hpp"
+
+namespace blendem {
+
+struct CellGrid {
+  Vec3 origin;           // m, corner of cell (0,0,0)
+  double cell_size = 0;  // m, at least the neighbor cutoff
+  int nx = 0, ny = 0, nz = 0;
+  std::vector<std::uint32_t> cell_start;  // ncells + 1 offsets into `particles`
+  std::vector<std::uint32_t> particles;   // particle indices, cell by cell
+  std::vector<std::uint32_t> cell_of;     // cell of each particle
+
+  // Sizes the grid over [lo, hi] with cells no smaller than `min_cell` (m).
+  void configure(Vec3 lo, Vec3 hi, double min_cell);
+  std::size_t cell_count() const { return static_cast<std::size_t>(nx) * ny * nz; }
+  // Cell index of a position; positions outside the domain fall in edge cells.
+  std::uint32_t cell_index(Vec3 r) const;
+  void assign(std::span<const Vec3> positions);
+  std::size_t bytes() const;
+};
+
+}  // namespace blendem

@@ -1,0 +1,34 @@
+#include "blendem/neighbor/rebuild_policy.hpp"
+
+#include <numeric>
+
+namespace blendem {
+
+RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, double skin,
+                                  unsigned resort_every, std::uint64_t& rebuild_count, bool force) {
+  RebuildOutcome outcome;
+  if (!force && max_displacement_since_build(list, particles.position) <= 0.5 * skin) return outcome;
+  outcome.rebuilt = true;
+  grid.assign(particles.position);
+  std::vector<std::uint32_t> old_index;
+  if (resort_every > 0 && rebuild_count % resort_every == 0) {
+    // The grid's cell-by-cell order becomes the array order; afterwards each
+    // cell's particles are a contiguous, increasing run.
+    old_index = grid.particles;
+    particles.apply_permutation(old_index);
+    std::iota(grid.particles.begin(), grid.particles.end(), 0u);
+    std::vector<std::uint32_t> cell_of(grid.cell_of.size());
+    for (std::size_t i = 0; i < old_index.size(); ++i) cell_of[i] = grid.cell_of[old_index[i]];
+    grid.cell_of.swap(cell_of);
+    outcome.resorted = true;
+  }
+  NeighborList previous;
+  previous.offsets.swap(list.offsets);
+  previous.partner_id.swap(list.partner_id);
+  previous.tangential.swap(list.tangential);
+  build_neighbor_list(grid, particles.position, particles.radius, particles.id, skin, old_index, previous, list);
+  ++rebuild_count;
+  return outcome;
+}
+
+}  // namespace blendem

@@ -1,0 +1,24 @@
+#pragma once
+// When to rebuild the neighbor list and when to re-sort the particles.
+// The list is rebuilt when some particle has moved more than half the skin
+// since the last build (then no pair can have come into contact unseen); every
+// `resort_every`-th rebuild first re-sorts the particles by cell.
+#include <cstdint>
+
+#include "blendem/neighbor/cell_grid.hpp"
+#include "blendem/neighbor/verlet_list.hpp"
+#include "blendem/particles/particle_store.hpp"
+
+namespace blendem {
+
+struct RebuildOutcome {
+  bool rebuilt = false;
+  bool resorted = false;
+};
+
+// Rebuilds `list` if needed (or if `force` is set). `rebuild_count` counts the
+// rebuilds so far and decides the re-sorts.
+RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, double skin,
+                                  unsigned resort_every, std::uint64_t& rebuild_count, bool force);
+
+}  // namespace blendem

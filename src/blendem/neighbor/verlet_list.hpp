@@ -1,0 +1,42 @@
+#pragma once
+// Full Verlet neighbor list with a skin, in compressed rows: particle i's
+// partners are neighbors[offsets[i] .. offsets[i+1]). Each pair appears in both
+// rows, so every particle sums its own contacts in a fixed order: the forces
+// are the same on any thread count, and no two threads write one particle.
+//
+// Each entry carries the tangential spring of its contact. The two entries of
+// a pair hold exact negatives of each other, because both sides evaluate the
+// same expressions with the normal reversed.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "blendem/core/vec3.hpp"
+#include "blendem/neighbor/cell_grid.hpp"
+
+namespace blendem {
+
+struct NeighborList {
+  std::vector<std::uint32_t> offsets;     // N + 1
+  std::vector<std::uint32_t> neighbors;   // partner's array index
+  std::vector<std::uint32_t> partner_id;  // partner's stable id (for carrying history)
+  std::vector<Vec3> tangential;           // m, tangential spring; zero when not in contact
+  std::vector<Vec3> built_at;             // positions when the list was built
+  double skin = 0;                        // m
+
+  std::size_t entry_count() const { return neighbors.size(); }
+  std::size_t bytes() const;
+};
+
+// Builds `list` for `positions` (radius per particle; a pair is listed when the
+// gap is below `skin`). Histories of `previous` are carried to the new entries
+// by stable id; `old_index[i]` is the index that particle i had in `previous`
+// (identity unless the particles were re-sorted in between).
+void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, std::span<const double> radius,
+                         std::span<const std::uint32_t> ids, double skin, std::span<const std::uint32_t> old_index,
+                         const NeighborList& previous, NeighborList& list);
+
+// Largest displacement since the list was built, m.
+double max_displacement_since_build(const NeighborList& list, std::span<const Vec3> positions);
+
+}  // namespace blendem

@@ -1,0 +1,47 @@
+#pragma once
+// Materials of the particles and the contact laws between them. Users give
+// physical quantities; the damping factor is derived here (SPEC §2).
+#include <string>
+#include <vector>
+
+#include "blendem/contact/contact_law.hpp"
+
+namespace blendem {
+
+// Which mass enters η for a particle–particle contact.
+enum class DampingMass {
+  effective,  // m_i·m_j/(m_i+m_j): the binary collision rebounds with exactly e
+  particle,   // the particle mass (mean of the pair), as the paper does
+};
+
+struct Material {
+  std::string name;
+  double density = 2500;        // kg/m³
+  double diameter = 1.5e-3;     // m
+  double stiffness = 1000;      // N/m
+  double restitution = 0.9;     // particle–particle
+  double friction = 0.3;        // particle–particle
+  double wall_restitution = 0.9;
+  double wall_friction = 0.3;
+
+  double mass() const;     // kg
+  double inertia() const;  // kg·m², solid sphere
+};
+
+// Contact laws indexed by particle type pair and by (body, type).
+struct MaterialTable {
+  std::vector<Material> materials;
+  DampingMass damping_mass = DampingMass::effective;
+  bool clamp_normal = true;
+  std::vector<ContactLaw> pair_law;  // [type_a * count + type_b]
+
+  std::size_t count() const { return materials.size(); }
+  const ContactLaw& pair(unsigned a, unsigned b) const { return pair_law[a * materials.size() + b]; }
+  // Fills pair_law from the materials: means of the two materials' values.
+  void build_pair_laws();
+};
+
+// The law between a particle of `material` and a wall with the given values.
+ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal);
+
+}  // namespace blendem

@@ -1,0 +1,47 @@
+#pragma once
+// The particles, one contiguous array per property (structure of arrays).
+//
+// Array indices change when the particles are re-sorted for locality; `id` does
+// not. Outputs, checkpoints and contact histories refer to particles by id.
+// Every array is permuted together by `apply_permutation`.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "blendem/core/vec3.hpp"
+
+namespace blendem {
+
+// Wall contacts keep their tangential history in a few slots per particle,
+// each tagged with the wall shape it belongs to; a particle touches at most a
+// handful of wall shapes at once (a corner has three).
+inline constexpr int kWallSlots = 4;
+inline constexpr std::int32_t kNoShape = -1;
+
+struct WallContactSlot {
+  std::int32_t shape = kNoShape;  // global shape index, or kNoShape when free
+  Vec3 tangential_displacement;   // m
+};
+
+struct ParticleStore {
+  std::vector<std::uint32_t> id;      // stable identity, 0..N-1
+  std::vector<std::uint16_t> type;    // index into the material table
+  std::vector<double> radius;         // m
+  std::vector<double> inv_mass;       // 1/kg
+  std::vector<double> inv_inertia;    // 1/(kg·m²)
+  std::vector<Vec3> position;         // m, world frame
+  std::vector<Vec3> velocity;         // m/s
+  std::vector<Vec3> angular_velocity; // rad/s
+  std::vector<Vec3> force;            // N, of the last force evaluation
+  std::vector<Vec3> torque;           // N·m, of the last force evaluation
+  std::vector<WallContactSlot> wall_slots;  // kWallSlots per particle
+
+  std::size_t size() const { return id.size(); }
+  void resize(std::size_t n);
+  // Reorders every array so that new index i holds what old index order[i] held.
+  void apply_permutation(std::span<const std::uint32_t> order);
+  // Bytes held by the arrays (capacity), for the memory figures of `bench`.
+  std::size_t bytes() const;
+};
+
+}  // namespace blendem

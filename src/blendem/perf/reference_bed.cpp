@@ -1,0 +1,73 @@
+#include "blendem/perf/reference_bed.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "blendem/fill/lattice.hpp"
+#include "blendem/integrate/step.hpp"
+#include "blendem/io/snapshot.hpp"
+#include "blendem/particles/spawn.hpp"
+#include "blendem/walls/shape_builders.hpp"
+
+namespace blendem {
+
+namespace {
+constexpr double kSpacing = 1.65e-3, kHeight = 82.5e-3, kJitter = 0.07e-3;
+}
+
+ReferenceBed reference_bed_unsettled(std::size_t particles) {
+  ReferenceBed bed;
+  const double layers = std::floor(kHeight / kSpacing);  // 50
+  const double per_side = std::ceil(std::sqrt(static_cast<double>(particles) / layers));
+  bed.box_side = per_side * kSpacing;
+  Material m;  // Table 1
+  Model& model = bed.model;
+  model.materials.materials = {m};
+  const Vec3 lo{0, 0, 0}, hi{bed.box_side, 1.5 * kHeight, bed.box_side};
+  const unsigned box = add_body(model, "box", box_interior(lo, hi), lo, hi);
+  model.bodies[box].is_container = true;
+  model.domain_min = lo - Vec3{0.003, 0.003, 0.003};
+  model.domain_max = hi + Vec3{0.003, 0.003, 0.003};
+  model.neighbor.skin = 0.1 * m.diameter;
+  model.build_contact_laws();
+  const double first = 0.5 * kSpacing;
+  LatticeSpec lattice{{first, first, first}, {bed.box_side - 0.5 * kSpacing, kHeight, bed.box_side - 0.5 * kSpacing},
+                      kSpacing, kJitter, particles, 42};
+  add_particles(bed.state.particles, model.materials, 0, lattice_positions(lattice));
+  return bed;
+}
+
+ReferenceBed reference_bed(std::size_t particles, const std::string& cache_dir, void (*log)(const std::string&)) {
+  ReferenceBed bed = reference_bed_unsettled(particles);
+  const std::string cache =
+      (std::filesystem::path(cache_dir) / ("bed_" + std::to_string(particles) + "_v1.snap")).string();
+  if (std::filesystem::exists(cache)) {
+    Snapshot s = read_snapshot(cache);
+    ParticleStore& p = bed.state.particles;
+    if (s.id.size() == p.size()) {
+      for (std::size_t k = 0; k < s.id.size(); ++k) {
+        p.position[s.id[k]] = s.position[k];
+        p.velocity[s.id[k]] = s.velocity[k];
+        p.angular_velocity[s.id[k]] = s.angular_velocity[k];
+      }
+      log("settled bed of " + std::to_string(particles) + " beads read from " + cache);
+      return bed;
+    }
+  }
+  log("settling a bed of " + std::to_string(particles) + " beads once (cached in " + cache_dir + ")");
+  Model settling = bed.model;
+  settling.materials.materials[0].restitution = 0.3;
+  settling.bodies[0].restitution = 0.3;
+  settling.build_contact_laws();
+  initialize(settling, bed.state);
+  while (bed.state.time < 0.08 || (bed.state.diagnostics.max_speed > 0.01 && bed.state.time < 0.4))
+    step(settling, bed.state);
+  std::filesystem::create_directories(cache_dir);
+  write_snapshot(cache, bed.state);
+  State settled;
+  settled.particles = bed.state.particles;
+  bed.state = std::move(settled);
+  return bed;
+}
+
+}  // namespace blendem

@@ -1,0 +1,26 @@
+#include "blendem/walls/leaks.hpp"
+
+#include "blendem/core/reduce.hpp"
+
+namespace blendem {
+
+std::size_t count_leaks(const Model& model, const State& state) {
+  const ParticleStore& p = state.particles;
+  return deterministic_sum<std::size_t>(p.size(), [&](std::size_t i) -> std::size_t {
+    const Vec3 r = p.position[i];
+    for (std::size_t b = 0; b < model.bodies.size(); ++b) {
+      const Body& body = model.bodies[b];
+      if (body.is_container && (r.x < body.bounds_min.x || r.y < body.bounds_min.y || r.z < body.bounds_min.z ||
+                                r.x > body.bounds_max.x || r.y > body.bounds_max.y || r.z > body.bounds_max.z))
+        return 1;
+      const BodyPose& pose = state.poses[b];
+      const Vec3 r_body =
+          body.motion.enabled ? transpose_times(pose.rotation, r - pose.axis_point) + pose.axis_point : r;
+      for (unsigned s = body.first_shape; s < body.first_shape + body.shape_count; ++s)
+        if (sample_shape(model.shapes[s], r_body).distance < 0) return 1;
+    }
+    return 0;
+  });
+}
+
+}  // namespace blendem

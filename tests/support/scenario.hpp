@@ -1,0 +1,43 @@
+#pragma once
+// Small models and states built in code for the tests.
+#include <vector>
+
+#include "blendem/integrate/model.hpp"
+#include "blendem/integrate/state.hpp"
+#include "blendem/integrate/step.hpp"
+#include "blendem/particles/spawn.hpp"
+#include "blendem/walls/shape_builders.hpp"
+
+namespace blendem::test {
+
+inline Material table1_material() {
+  Material m;
+  m.name = "glass";
+  return m;  // the defaults are Table 1
+}
+
+inline Model model_with(const Material& material, Vec3 lo, Vec3 hi, DampingMass mode = DampingMass::effective,
+                        bool clamp = true) {
+  Model model;
+  model.materials.materials = {material};
+  model.materials.damping_mass = mode;
+  model.materials.clamp_normal = clamp;
+  model.domain_min = lo;
+  model.domain_max = hi;
+  model.build_contact_laws();
+  return model;
+}
+
+// Adds a closed box body [lo, hi] with the given wall values; rebuilds laws.
+inline unsigned add_box(Model& model, Vec3 lo, Vec3 hi, double restitution, double friction) {
+  const unsigned b = add_body(model, "box", box_interior(lo, hi), lo, hi);
+  model.bodies[b].restitution = restitution;
+  model.bodies[b].friction = friction;
+  model.bodies[b].is_container = true;
+  model.build_contact_laws();
+  return b;
+}
+
+inline double mass_of(const Material& m) { return m.mass(); }
+
+}  // namespace blendem::test
