@@ -4,5 +4,15 @@ file(GLOB_RECURSE BLENDEM_TEST_SOURCES CONFIGURE_DEPENDS *.cpp)
 list(FILTER BLENDEM_TEST_SOURCES EXCLUDE REGEX ".*/cli/.*")
 add_executable(blendem_tests ${BLENDEM_TEST_SOURCES})
 target_include_directories(blendem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(blendem_tests PRIVATE BLENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(blendem_tests PRIVATE blendem_lib GTest::gtest_main)
 gtest_discover_tests(blendem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+
+# The command-line tests run the built executable.
+file(GLOB BLENDEM_CLI_TEST_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+add_executable(blendem_cli_tests ${BLENDEM_CLI_TEST_SOURCES})
+target_link_libraries(blendem_cli_tests PRIVATE GTest::gtest_main)
+target_compile_definitions(blendem_cli_tests PRIVATE BLENDEM_EXE="$<TARGET_FILE:blendem>"
+                                                     BLENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(blendem_cli_tests blendem)
+gtest_discover_tests(blendem_cli_tests DISCOVERY_TIMEOUT 60)

@@ -51,8 +51,11 @@ int check_command(const std::string& case_file) {
   std::printf("steps              %.0f for %.4g s\n", std::round(c.duration / model.time_step), c.duration);
   std::printf("resting bead       overlap m·g/k = %.4g µm (%.3g%% of d)\n", mass * g / k * 1e6,
               100 * mass * g / k / m.diameter);
-  // Bed height from the floor area of the domain at a random-packing fraction.
-  const Vec3 extent = model.domain_max - model.domain_min;
+  // Bed height from the floor area of the container (else the domain) at a
+  // random-packing fraction.
+  Vec3 extent = model.domain_max - model.domain_min;
+  for (const Body& body : model.bodies)
+    if (body.is_container) extent = body.bounds_max - body.bounds_min;
   const double floor_area = extent.x * extent.z;
   const double height = c.particles.count * kPi * std::pow(m.diameter, 3) / 6 / (0.6 * floor_area);
   const double layers = height / m.diameter;

@@ -116,10 +116,10 @@ std::optional<Quantity> parse_quantity(std::string_view text, std::string& error
     Dimension d;
     if (!parse_factor(token, factor, d, error)) return std::nullopt;
     if (op == '/') {
-      q.si_value /= factor;
+      q.value_si /= factor;
       q.dimension = added(q.dimension, scaled(d, -1));
     } else {
-      q.si_value *= factor;
+      q.value_si *= factor;
       q.dimension = added(q.dimension, d);
     }
     if (cut == std::string_view::npos) break;

@@ -32,7 +32,7 @@ inline constexpr Dimension force{1, 1, -2, 0};
 std::string to_string(Dimension d);
 
 struct Quantity {
-  double si_value = 0;
+  double value_si = 0;
   Dimension dimension;
 };
 

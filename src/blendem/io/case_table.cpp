@@ -37,7 +37,7 @@ double CaseTable::to_quantity(const toml::node& n, const std::string& key, Dimen
     if (!dimension_accepts(dimension, q->dimension))
       fail(key, "unit of the wrong dimension: '" + *n.value<std::string>() + "' is " + to_string(q->dimension) +
                     ", expected " + to_string(dimension));
-    value = q->si_value;
+    value = q->value_si;
   } else {
     fail(key, std::string("expected a number or a quantity string, got a ") +
                   (n.is_table() ? "table" : n.is_array() ? "array" : n.is_boolean() ? "boolean" : "value"));

@@ -1,0 +1,154 @@
+// Bad input through the real command line: each must give one line naming the
+// problem (file, line and key where there is one) and exit code 2, and must not
+// touch earlier results.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kExe = BLENDEM_EXE;
+const std::string kReference = BLENDEM_SOURCE_DIR "/cases/reference.toml";
+
+struct Outcome {
+  int code = -1;
+  std::string err;
+};
+
+Outcome run(const std::string& args) {
+  const std::string errfile = (fs::temp_directory_path() / "blendem_cli_stderr.txt").string();
+  const std::string cmd = kExe + " " + args + " >/dev/null 2>" + errfile;
+  const int status = std::system(cmd.c_str());
+  Outcome o;
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(errfile);
+  o.err.assign(std::istreambuf_iterator<char>(in), {});
+  return o;
+}
+
+std::string reference_text() {
+  std::ifstream in(kReference);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// The reference case with the first occurrence of `from` replaced by `to`.
+std::string edited(const std::string& from, const std::string& to) {
+  std::string text = reference_text();
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+class BadCase : public ::testing::Test {
+ protected:
+  fs::path dir = fs::temp_directory_path() / ("blendem_bad_" + std::to_string(::getpid()));
+  void SetUp() override { fs::create_directories(dir); }
+  void TearDown() override { fs::remove_all(dir); }
+
+  // Writes `text` as a case and runs `blendem check` on it.
+  Outcome check(const std::string& text, const std::string& name = "case.toml") {
+    const fs::path file = dir / name;
+    std::ofstream(file, std::ios::binary) << text;
+    return run("check " + file.string());
+  }
+  void expect_one_line_error(const Outcome& o, const std::string& needle) {
+    EXPECT_EQ(o.code, 2) << o.err;
+    EXPECT_NE(o.err.find(needle), std::string::npos) << "expected '" << needle << "' in: " << o.err;
+    ASSERT_FALSE(o.err.empty());
+    EXPECT_EQ(o.err.find('\n'), o.err.size() - 1) << "not one line: " << o.err;
+  }
+  // file:line: key: — the message names where the problem is.
+  void expect_located(const Outcome& o, const std::string& key) {
+    expect_one_line_error(o, key);
+    EXPECT_TRUE(std::regex_search(o.err, std::regex("case\\.toml:[0-9]+: " + std::regex_replace(key, std::regex("[\\[\\].]"), "\\$&"))))
+        << o.err;
+  }
+};
+
+TEST_F(BadCase, ReferenceCaseIsValid) { EXPECT_EQ(check(reference_text()).code, 0); }
+
+TEST_F(BadCase, UnknownKeyIsATypo) { expect_located(check(edited("diameter =", "diamter =")), "material.diamter"); }
+TEST_F(BadCase, UnknownSection) { expect_located(check(edited("[guards]", "[gaurds]")), "gaurds"); }
+TEST_F(BadCase, WrongType) { expect_located(check(edited("count = 500", "count = \"many\"")), "particles.count"); }
+TEST_F(BadCase, UnitOfWrongDimension) {
+  const Outcome o = check(edited("diameter = \"1.5 mm\"", "diameter = \"1.5 s\""));
+  expect_located(o, "material.diameter");
+  EXPECT_NE(o.err.find("wrong dimension"), std::string::npos);
+}
+TEST_F(BadCase, UnknownUnit) { expect_located(check(edited("density = \"2500 kg/m3\"", "density = \"2500 kg/furlong\"")), "material.density"); }
+TEST_F(BadCase, NegativeDiameter) { expect_located(check(edited("diameter = \"1.5 mm\"", "diameter = \"-1.5 mm\"")), "material.diameter"); }
+TEST_F(BadCase, RestitutionAboveOne) { expect_located(check(edited("restitution = 0.9", "restitution = 1.2")), "material.restitution"); }
+TEST_F(BadCase, RestitutionZero) { expect_located(check(edited("restitution = 0.9", "restitution = 0")), "material.restitution"); }
+TEST_F(BadCase, NegativeFriction) { expect_located(check(edited("friction = 0.3", "friction = -0.1")), "material.friction"); }
+TEST_F(BadCase, NoParticles) { expect_located(check(edited("count = 500", "count = 0")), "particles.count"); }
+TEST_F(BadCase, HugeCount) { expect_located(check(edited("count = 500", "count = 999999999999")), "particles.count"); }
+TEST_F(BadCase, NaNValue) { expect_located(check(edited("density = \"2500 kg/m3\"", "density = nan")), "material.density"); }
+TEST_F(BadCase, TimeStepAboveCriterion) {
+  const Outcome o = check(edited("time_step = \"1e-5 s\"", "time_step = \"1e-4 s\""));
+  expect_located(o, "simulation.time_step");
+  EXPECT_NE(o.err.find("Eq. 15"), std::string::npos);
+}
+TEST_F(BadCase, TimeStepAboveCriterionAllowedWhenTheCaseSaysSo) {
+  std::string text = edited("time_step = \"1e-5 s\"", "time_step = \"5e-5 s\"");
+  text.replace(text.find("allow_large_time_step = false"), 29, "allow_large_time_step = true");
+  EXPECT_EQ(check(text).code, 0);
+}
+TEST_F(BadCase, ChoiceNotAllowed) { expect_located(check(edited("\"effective\"", "\"heavy\"")), "material.damping_mass"); }
+TEST_F(BadCase, UnknownShapeType) { expect_located(check(edited("\"box_interior\"", "\"box_inside\"")), "body[0].shape[0].type"); }
+TEST_F(BadCase, BoxMaxBelowMin) { expect_located(check(edited("max = [0.02, 0.04, 0.02]", "max = [0.02, -0.04, 0.02]")), "body[0].shape[0].max"); }
+TEST_F(BadCase, ZeroAxis) { expect_located(check(edited("axis = [0, 0, 1]", "axis = [0, 0, 0]")), "body[1].rotation.axis"); }
+TEST_F(BadCase, VectorWithTwoComponents) { expect_located(check(edited("gravity = [0, -9.81, 0]", "gravity = [0, -9.81]")), "simulation.gravity"); }
+TEST_F(BadCase, UnknownKeyInRotation) { expect_located(check(edited("ramp =", "rampe =")), "body[1].rotation.rampe"); }
+TEST_F(BadCase, JitterTooLarge) { expect_located(check(edited("jitter = \"0.05 mm\"", "jitter = \"0.5 mm\"")), "particles.jitter"); }
+TEST_F(BadCase, BodyWithoutShapes) {
+  std::string text = reference_text();
+  text = text.substr(0, text.find("[[body]]")) + "[[body]]\nname = \"empty\"\n";
+  expect_located(check(text), "body[0]");
+}
+TEST_F(BadCase, NoBodyAtAll) {
+  std::string text = reference_text();
+  text = text.substr(0, text.find("[[body]]"));
+  expect_one_line_error(check(text), "no [[body]]");
+}
+TEST_F(BadCase, TomlSyntaxError) { expect_one_line_error(check(edited("count = 500", "count = = 500")), "case.toml:"); }
+TEST_F(BadCase, EmptyFile) { expect_one_line_error(check(""), "case.toml"); }
+TEST_F(BadCase, BinaryGarbage) {
+  std::string junk;
+  for (int i = 0; i < 4096; ++i) junk.push_back(static_cast<char>((i * 7919) % 256));
+  expect_one_line_error(check(junk), "case.toml");
+}
+TEST_F(BadCase, MissingFile) { expect_one_line_error(run("check " + (dir / "nothing.toml").string()), "cannot open"); }
+TEST_F(BadCase, TooManyParticlesToFit) {
+  const fs::path file = dir / "case.toml";
+  std::ofstream(file) << edited("count = 500", "count = 90000");
+  const Outcome o = run("run " + file.string() + " --out " + (dir / "out").string() + " -q");
+  expect_one_line_error(o, "particles.count");
+  EXPECT_FALSE(fs::exists(dir / "out")) << "a failed start must not create outputs";
+}
+TEST_F(BadCase, UnknownCommandLineOption) { EXPECT_EQ(run("run --frobnicate x.toml").code, 2); }
+TEST_F(BadCase, BadThreadCount) { EXPECT_EQ(run("run " + kReference + " --threads 0").code, 2); }
+
+TEST_F(BadCase, ExistingOutputIsNotOverwrittenWithoutForce) {
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "summary.json") << "earlier results";
+  const Outcome o = run("run " + kReference + " --out " + out.string() + " -q");
+  expect_one_line_error(o, "--force");
+  std::ifstream in(out / "summary.json");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "earlier results");
+}
+
+TEST_F(BadCase, UnwritableOutputFolder) {
+  expect_one_line_error(run("run " + kReference + " --out /proc/blendem-cannot-be-here -q"), "output folder");
+}
+
+}  // namespace

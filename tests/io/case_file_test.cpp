@@ -1,0 +1,82 @@
+#include "blendem/io/case_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "blendem/contact/damping.hpp"
+#include "blendem/core/constants.hpp"
+#include "blendem/io/case_error.hpp"
+
+namespace blendem {
+namespace {
+
+std::string write_case(const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / "blendem_case_test.toml";
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+TEST(CaseFile, ReferenceCaseGivesTheDocumentedValuesInSI) {
+  const Case c = load_case(BLENDEM_SOURCE_DIR "/cases/reference.toml");
+  const Model& m = c.model;
+  EXPECT_EQ(c.name, "reference");
+  EXPECT_DOUBLE_EQ(m.materials.materials[0].diameter, 1.5e-3);
+  EXPECT_DOUBLE_EQ(m.time_step, 1e-5);
+  EXPECT_DOUBLE_EQ(c.duration, 0.01);
+  EXPECT_EQ(c.particles.count, 500u);
+  ASSERT_EQ(m.bodies.size(), 2u);
+  EXPECT_EQ(m.bodies[0].shape_count, 6u);  // a box is six planes
+  EXPECT_TRUE(m.bodies[0].is_container);
+  EXPECT_TRUE(m.bodies[1].motion.enabled);
+  EXPECT_DOUBLE_EQ(m.bodies[1].motion.speed, 30 * 2 * kPi / 60);
+  EXPECT_DOUBLE_EQ(m.bodies[1].motion.ramp_time, 0.005);
+  EXPECT_NEAR(c.critical_time_step, 4.18e-5, 0.01e-5);
+  EXPECT_DOUBLE_EQ(m.materials.pair_law[0].damping_factor, damping_factor_from_restitution(0.9));
+}
+
+TEST(CaseFile, DefaultsAreTable1) {
+  const Case c = load_case(write_case(R"(
+[particles]
+count = 10
+region_min = [0.001, 0.001, 0.001]
+region_max = [0.01, 0.01, 0.01]
+[[body]]
+  [[body.shape]]
+  type = "box_interior"
+  min = [0, 0, 0]
+  max = [0.011, 0.011, 0.011]
+)"));
+  const Material& mat = c.model.materials.materials[0];
+  EXPECT_DOUBLE_EQ(mat.diameter, 1.5e-3);
+  EXPECT_DOUBLE_EQ(mat.density, 2500);
+  EXPECT_DOUBLE_EQ(mat.stiffness, 1000);
+  EXPECT_DOUBLE_EQ(mat.restitution, 0.9);
+  EXPECT_DOUBLE_EQ(mat.friction, 0.3);
+  EXPECT_DOUBLE_EQ(c.model.time_step, 1e-5);
+  EXPECT_DOUBLE_EQ(c.model.gravity.y, -9.81);
+  EXPECT_EQ(c.model.materials.damping_mass, DampingMass::effective);
+  EXPECT_TRUE(c.model.materials.clamp_normal);
+  EXPECT_DOUBLE_EQ(c.model.bodies[0].friction, 0.3);
+}
+
+TEST(CaseFile, UnboundedBodyNeedsBounds) {
+  try {
+    load_case(write_case(R"(
+[particles]
+count = 1
+[[body]]
+  [[body.shape]]
+  type = "half_space"
+  point = [0, 0, 0]
+  normal = [0, 1, 0]
+)"));
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bounds_min"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace blendem
