@@ -29,7 +29,9 @@ run: build
 	$(BUILD)/blendem run cases/default.toml --out out/default --force
 
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	# One test at a time: each uses every core through OpenMP, and oversubscribed
+	# OpenMP threads spin against each other.
+	cd $(BUILD) && ctest --output-on-failure
 
 bench: build
 	$(BUILD)/blendem bench --particles 100000 --steps 200
