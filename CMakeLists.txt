@@ -20,6 +20,9 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unknown-pragmas)
+# sqrt without errno lets the compiler inline it; nothing in blendem reads errno
+# after a math call.
+add_compile_options(-fno-math-errno)
 if(BLENDEM_NATIVE)
   add_compile_options(-march=native)
 endif()

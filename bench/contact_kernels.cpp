@@ -10,7 +10,7 @@ namespace {
 
 void BM_ContactForce(benchmark::State& state) {
   const ContactLaw law{1000, damping_factor_from_restitution(0.9), 0.3, true};
-  ContactGeometry g{{0, 1, 0}, 1e-5, {0.01, -0.02, 0.003}, 2.2e-6};
+  ContactGeometry g{{0, 1, 0}, 1e-5, {0.01, -0.02, 0.003}, damping_coefficient(law, 2.2e-6)};
   Vec3 spring{};
   for (auto _ : state) {
     ContactForce f = evaluate_contact(law, g, 1e-5, spring);

@@ -17,7 +17,7 @@ TEST(ContactLaw, PaperDampingCoefficientForTable1) {
 
 TEST(ContactLaw, SlidingCapsTangentialForceAtCoulombLimit) {
   const ContactLaw law{1000, 0.0, 0.3, true};
-  ContactGeometry g{{0, 1, 0}, 1e-4, {1.0, 0, 0}, 1e-6};
+  ContactGeometry g{{0, 1, 0}, 1e-4, {1.0, 0, 0}, 0.0};
   Vec3 spring{};
   ContactForce f{};
   for (int s = 0; s < 100; ++s) f = evaluate_contact(law, g, 1e-5, spring);
@@ -30,7 +30,7 @@ TEST(ContactLaw, SlidingCapsTangentialForceAtCoulombLimit) {
 
 TEST(ContactLaw, ClampKeepsNormalForceRepulsive) {
   ContactLaw law{1000, damping_factor_from_restitution(0.3), 0.0, true};
-  const ContactGeometry separating{{0, 1, 0}, 1e-7, {0, 5.0, 0}, 1e-6};
+  const ContactGeometry separating{{0, 1, 0}, 1e-7, {0, 5.0, 0}, damping_coefficient(law, 1e-6)};
   Vec3 spring{};
   EXPECT_EQ(evaluate_contact(law, separating, 1e-5, spring).normal_magnitude, 0.0);
   law.clamp_normal = false;
@@ -42,7 +42,7 @@ TEST(ContactLaw, SpringIsTurnedIntoTheNewTangentPlaneKeepingItsLength) {
   Vec3 spring{1e-6, 0, 0};
   const double c = std::cos(0.3), s = std::sin(0.3);
   // New normal tilted in the x–y plane; zero relative velocity.
-  const ContactGeometry g{{s, c, 0}, 1e-4, {0, 0, 0}, 1e-6};
+  const ContactGeometry g{{s, c, 0}, 1e-4, {0, 0, 0}, 0.0};
   evaluate_contact(law, g, 1e-5, spring);
   EXPECT_NEAR(norm(spring), 1e-6, 1e-18);
   EXPECT_NEAR(dot(spring, g.normal), 0.0, 1e-18);

@@ -35,7 +35,7 @@ void brute_force_forces(const Model& model, Reference& ref, double radius, doubl
       const Vec3 nrm = (1.0 / dist) * d;
       ContactGeometry g{nrm, 2 * radius - dist,
                         (ref.v[i] + cross(ref.w[i], -radius * nrm)) - (ref.v[j] + cross(ref.w[j], radius * nrm)),
-                        1.0 / (2 * inv_mass)};
+                        damping_coefficient(law, 1.0 / (2 * inv_mass))};
       const ContactForce c = evaluate_contact(law, g, model.time_step, ref.springs[key]);
       ref.f[i] += c.force;
       ref.t[i] += cross(-radius * nrm, c.tangential);

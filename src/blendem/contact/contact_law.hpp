@@ -2,7 +2,7 @@
 // The linear spring–dashpot contact with a Coulomb slider (SPEC §2, Eq. 3–4),
 // written once and used for particle–particle and particle–wall contacts alike:
 // a caller supplies only the contact geometry (normal, overlap, relative
-// velocity of the contact point, effective mass).
+// velocity of the contact point) and the damping coefficient of the pair.
 #include "blendem/core/host_device.hpp"
 #include "blendem/core/vec3.hpp"
 
@@ -13,13 +13,19 @@ struct ContactLaw {
   double damping_factor = 0;  // dimensionless β: η = β·√(m_eff·k), from restitution
   double friction = 0;        // Coulomb coefficient μ
   bool clamp_normal = true;   // never let the dashpot make the normal force attractive
+  double nominal_damping = 0;  // N·s/m: η for partners of their materials' nominal masses
 };
+
+// η = β·√(m_eff·k), N·s/m.
+BLENDEM_HD inline double damping_coefficient(const ContactLaw& law, double effective_mass) {
+  return law.damping_factor * std::sqrt(effective_mass * law.stiffness);
+}
 
 struct ContactGeometry {
   Vec3 normal;             // unit, from the partner towards the particle
   double overlap = 0;      // m, > 0
   Vec3 relative_velocity;  // m/s, particle's contact point minus partner's
-  double effective_mass = 0;  // kg, enters the damping coefficient
+  double damping = 0;      // N·s/m, η of this contact (damping_coefficient)
 };
 
 struct ContactForce {
@@ -33,7 +39,7 @@ struct ContactForce {
 BLENDEM_HD inline ContactForce evaluate_contact(const ContactLaw& law, const ContactGeometry& g, double dt,
                                                 Vec3& tangential_disp) {
   const Vec3 n = g.normal;
-  const double damping = law.damping_factor * std::sqrt(g.effective_mass * law.stiffness);
+  const double damping = g.damping;
   const double vn = dot(g.relative_velocity, n);
   const Vec3 vt = g.relative_velocity - vn * n;
 

@@ -12,16 +12,18 @@
 
 namespace blendem {
 
+// The arrays never overlap one another; __restrict lets the compiler keep
+// values in registers across the stores into the springs.
 struct ParticleView {
-  const std::uint16_t* type;
-  const double* radius;
-  const double* inv_mass;
-  const Vec3* position;
-  const Vec3* velocity;
-  const Vec3* angular_velocity;
-  Vec3* force;
-  Vec3* torque;
-  WallContactSlot* wall_slots;
+  const std::uint16_t* __restrict type;
+  const double* __restrict radius;
+  const double* __restrict inv_mass;
+  const Vec3* __restrict position;
+  const Vec3* __restrict velocity;
+  const Vec3* __restrict angular_velocity;
+  Vec3* __restrict force;
+  Vec3* __restrict torque;
+  WallContactSlot* __restrict wall_slots;
 };
 
 struct PairTerms {
@@ -31,10 +33,13 @@ struct PairTerms {
 };
 
 // Sum of the contacts of particle i with its listed partners.
-BLENDEM_HD inline PairTerms pair_forces_of(std::uint32_t i, const ParticleView& p, const std::uint32_t* offsets,
-                                           const std::uint32_t* neighbors, Vec3* tangential,
-                                           const ContactLaw* pair_law, unsigned type_count,
-                                           bool particle_damping_mass, double dt) {
+// With `nominal_masses` every particle has its material's mass, and η comes
+// precomputed from the law.
+BLENDEM_HD inline PairTerms pair_forces_of(std::uint32_t i, const ParticleView& p,
+                                           const std::uint32_t* __restrict offsets,
+                                           const std::uint32_t* __restrict neighbors, Vec3* __restrict tangential,
+                                           const ContactLaw* __restrict pair_law, unsigned type_count,
+                                           bool particle_damping_mass, bool nominal_masses, double dt) {
   PairTerms out;
   const Vec3 ri = p.position[i];
   const double Ri = p.radius[i];
@@ -56,9 +61,12 @@ BLENDEM_HD inline PairTerms pair_forces_of(std::uint32_t i, const ParticleView& 
     g.normal = n;
     g.overlap = reach - dist;
     g.relative_velocity = (vi + cross(wi, -Ri * n)) - (p.velocity[j] + cross(p.angular_velocity[j], Rj * n));
-    g.effective_mass = particle_damping_mass ? 0.5 * (1.0 / p.inv_mass[i] + 1.0 / p.inv_mass[j])
-                                             : 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
     const ContactLaw& law = pair_law[p.type[i] * type_count + p.type[j]];
+    if (nominal_masses)
+      g.damping = law.nominal_damping;
+    else
+      g.damping = damping_coefficient(law, particle_damping_mass ? 0.5 * (1.0 / p.inv_mass[i] + 1.0 / p.inv_mass[j])
+                                                                 : 1.0 / (p.inv_mass[i] + p.inv_mass[j]));
     const ContactForce f = evaluate_contact(law, g, dt, tangential[k]);
     out.force += f.force;
     out.torque += cross(-Ri * n, f.tangential);
@@ -104,7 +112,8 @@ BLENDEM_HD inline void release_wall_slot(WallContactSlot* slots, std::int32_t sh
 template <class Load>
 BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, const Shape* shapes,
                                       unsigned first_shape, unsigned shape_count, const BodyPose& pose,
-                                      bool moving, const ContactLaw& law, double dt, WallTerms& out, Load& load) {
+                                      bool moving, const ContactLaw& law, bool nominal_masses, double dt,
+                                      WallTerms& out, Load& load) {
   const Vec3 r = p.position[i];
   const double R = p.radius[i];
   WallContactSlot* slots = p.wall_slots + static_cast<std::size_t>(i) * kWallSlots;
@@ -125,7 +134,7 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
     g.normal = n;
     g.overlap = R - sample.distance;
     g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -R * n)) - wall_velocity;
-    g.effective_mass = 1.0 / p.inv_mass[i];
+    g.damping = nominal_masses ? law.nominal_damping : damping_coefficient(law, 1.0 / p.inv_mass[i]);
     WallContactSlot* slot = wall_slot_for(slots, static_cast<std::int32_t>(s));
     Vec3 scratch;
     Vec3& spring = slot ? slot->tangential_displacement : scratch;

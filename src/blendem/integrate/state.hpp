@@ -70,6 +70,7 @@ struct State {
   std::vector<BodyLoad> loads;    // of the last force evaluation
   StepDiagnostics diagnostics;    // of the last force evaluation
   bool initialized = false;
+  bool nominal_masses = true;  // every particle has its material's mass (η precomputed)
 
   // Scratch, sized once; kernels write their block partials here.
   std::vector<BlockDiagnostics> block_diagnostics;

@@ -64,7 +64,7 @@ void pair_forces(const Model& model, State& state) {
     for (std::size_t i = b * kReduceBlock; i < end; ++i) {
       const PairTerms t = pair_forces_of(static_cast<std::uint32_t>(i), view, list.offsets.data(),
                                          list.neighbors.data(), list.tangential.data(), laws, types,
-                                         particle_mass, dt);
+                                         particle_mass, state.nominal_masses, dt);
       p.force[i] = t.force;
       p.torque[i] = t.torque;
       diag.pair_entries_in_contact += t.contacts;
@@ -93,8 +93,8 @@ void wall_forces(const Model& model, State& state) {
       for (std::size_t k = 0; k < bodies; ++k) {
         const Body& body = model.bodies[k];
         wall_forces_of(static_cast<std::uint32_t>(i), view, model.shapes.data(), body.first_shape,
-                       body.shape_count, state.poses[k], body.motion.enabled, model.wall(k, p.type[i]), dt, t,
-                       loads[k]);
+                       body.shape_count, state.poses[k], body.motion.enabled, model.wall(k, p.type[i]),
+                       state.nominal_masses, dt, t, loads[k]);
       }
       p.force[i] += t.force;
       p.torque[i] += t.torque;
@@ -210,8 +210,12 @@ void initialize(const Model& model, State& state) {
   if (model.materials.count() == 0) throw std::invalid_argument("no material");
   if (model.wall_law.size() != model.bodies.size() * model.materials.count())
     throw std::invalid_argument("contact laws not built (Model::build_contact_laws)");
-  for (std::size_t i = 0; i < n; ++i)
-    if (state.particles.type[i] >= model.materials.count()) throw std::invalid_argument("particle type out of range");
+  state.nominal_masses = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned type = state.particles.type[i];
+    if (type >= model.materials.count()) throw std::invalid_argument("particle type out of range");
+    state.nominal_masses = state.nominal_masses && state.particles.inv_mass[i] == 1.0 / model.materials.materials[type].mass();
+  }
   state.block_diagnostics.assign(reduce_block_count(n), BlockDiagnostics{});
   state.block_loads.assign(reduce_block_count(n) * model.bodies.size(), BodyLoad{});
   double max_radius = 0;

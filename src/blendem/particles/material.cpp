@@ -20,11 +20,17 @@ void MaterialTable::build_pair_laws() {
       law.damping_factor = damping_factor_from_restitution(0.5 * (ma.restitution + mb.restitution));
       law.friction = 0.5 * (ma.friction + mb.friction);
       law.clamp_normal = clamp_normal;
+      const double effective_mass = damping_mass == DampingMass::particle
+                                        ? 0.5 * (ma.mass() + mb.mass())
+                                        : 1.0 / (1.0 / ma.mass() + 1.0 / mb.mass());
+      law.nominal_damping = damping_coefficient(law, effective_mass);
     }
 }
 
 ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal) {
-  return {material.stiffness, damping_factor_from_restitution(restitution), friction, clamp_normal};
+  ContactLaw law{material.stiffness, damping_factor_from_restitution(restitution), friction, clamp_normal, 0};
+  law.nominal_damping = damping_coefficient(law, material.mass());
+  return law;
 }
 
 }  // namespace blendem

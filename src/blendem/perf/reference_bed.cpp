@@ -55,7 +55,10 @@ ReferenceBed reference_bed(std::size_t particles, const std::string& cache_dir, 
     }
   }
   log("settling a bed of " + std::to_string(particles) + " beads once (cached in " + cache_dir + ")");
+  // Settling only has to reach rest; a lower restitution and twice the time
+  // step (still half the criterion of Eq. 15) get there in a quarter the time.
   Model settling = bed.model;
+  settling.time_step = 2e-5;
   settling.materials.materials[0].restitution = 0.3;
   settling.bodies[0].restitution = 0.3;
   settling.build_contact_laws();
