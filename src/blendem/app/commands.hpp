@@ -1,6 +1,7 @@
 #pragma once
 // The `blendem` subcommands; each returns the process exit code.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace blendem {
@@ -9,11 +10,13 @@ namespace blendem {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;    // a run stopped by a guard or an I/O failure
 inline constexpr int kExitBadInput = 2;   // a bad case file, argument or input file
+inline constexpr int kExitInterrupted = 3;  // stopped by a signal (or --stop-at-step) after a checkpoint
 
 struct RunOptions {
-  std::string case_file, out_dir;
+  std::string case_file, out_dir, resume_dir;
   int threads = 0;
   bool force = false, quiet = false;
+  std::uint64_t stop_at_step = 0;  // 0: run to the end
 };
 int run_command(const RunOptions& options);
 

@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
   using namespace blendem;
   CLI::App app{
       "blendem — DEM simulation of powder mixing with walls of any shape (signed distance functions).\n"
-      "Exit codes: 0 success, 1 a run stopped by a runtime guard or an I/O failure, 2 bad input.\n"
+      "Exit codes: 0 success, 1 a run stopped by a runtime guard or an I/O failure, 2 bad input,\n"
+      "3 interrupted by SIGINT/SIGTERM after writing a checkpoint (continue with `blendem run --resume DIR`).\n"
       "Start with:  blendem check cases/default.toml   then   blendem run cases/default.toml --out out/",
       "blendem"};
   app.set_version_flag("--version", std::string("blendem ") + kVersion);
@@ -22,10 +23,14 @@ int main(int argc, char** argv) {
       "run",
       "Run a case file: place the particles, integrate for simulation.duration, and write into the output folder\n"
       "run.log, summary.json, series.csv (time, kinetic energy, largest overlap, contacts, each body's torque,\n"
-      "power and force) and snapshots/ (binary, see docs/FORMATS.md). An existing non-empty output folder is\n"
-      "never overwritten without --force.");
-  run_cmd->add_option("case", run.case_file, "case file (TOML); every key is listed in cases/reference.toml")
-      ->required();
+      "power and force), snapshots/ (binary, see docs/FORMATS.md) and checkpoint.bin (every\n"
+      "output.checkpoint_interval of wall-clock time, at the end, and on SIGINT/SIGTERM). An existing non-empty\n"
+      "output folder is never overwritten without --force. `--resume DIR` continues a run from its last\n"
+      "checkpoint, bitwise as if it had not stopped (with the same thread count or not: results do not depend on it).");
+  run_cmd->add_option("case", run.case_file, "case file (TOML); every key is listed in cases/reference.toml");
+  run_cmd->add_option("--resume", run.resume_dir, "continue the run in this output folder from its checkpoint");
+  run_cmd->add_option("--stop-at-step", run.stop_at_step,
+                      "write a checkpoint and stop (exit code 3) when this step is reached; for restart tests");
   run_cmd->add_option("--out,-o", run.out_dir, "output folder (default: out/<case name>)");
   run_cmd->add_option("--threads,-t", run.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
       ->check(CLI::Range(1, 4096));

@@ -205,7 +205,9 @@ void compute_forces(const Model& model, State& state) {
   }
 }
 
-void initialize(const Model& model, State& state) {
+namespace {
+// What initialize and resume share: checks and scratch.
+void prepare(const Model& model, State& state) {
   const std::size_t n = state.particles.size();
   if (model.materials.count() == 0) throw std::invalid_argument("no material");
   if (model.wall_law.size() != model.bodies.size() * model.materials.count())
@@ -222,6 +224,21 @@ void initialize(const Model& model, State& state) {
   for (double r : state.particles.radius) max_radius = std::max(max_radius, r);
   state.grid.configure(model.domain_min, model.domain_max, 2 * max_radius + model.neighbor.skin);
   update_poses(model, state);
+}
+}  // namespace
+
+void resume(const Model& model, State& state) {
+  prepare(model, state);
+  if (state.loads.size() != model.bodies.size())
+    throw std::invalid_argument("the checkpoint has " + std::to_string(state.loads.size()) +
+                                " bodies, the case " + std::to_string(model.bodies.size()));
+  if (std::fabs(state.time - static_cast<double>(state.step) * model.time_step) > 1e-9 * (1 + state.time))
+    throw std::invalid_argument("the checkpoint's time does not match the case's time step");
+  state.initialized = true;
+}
+
+void initialize(const Model& model, State& state) {
+  prepare(model, state);
   {
     PhaseTimer t{state.timers, kPhaseNeighbor};
     maintain_neighbors(state.particles, state.grid, state.neighbors, model.neighbor.skin, model.neighbor.resort_every,

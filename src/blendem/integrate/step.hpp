@@ -18,6 +18,11 @@ struct StepFault : std::runtime_error {
 // list and evaluates the forces at the current time, so that `step` can start.
 void initialize(const Model& model, State& state);
 
+// Sets up the scratch of a state read from a checkpoint, without touching what
+// the checkpoint restored (no rebuild, no force evaluation), so that the next
+// step is exactly the one the interrupted run would have taken.
+void resume(const Model& model, State& state);
+
 // Advances the state by model.time_step with velocity Verlet:
 // half kick, drift, (rebuild), forces, half kick, checks.
 void step(const Model& model, State& state);

@@ -161,6 +161,8 @@ Case load_case(const std::string& file) {
     c.output.series_interval = t->quantity("series_interval", dim::time, c.output.series_interval, positive());
     c.output.snapshot_interval = t->quantity("snapshot_interval", dim::time, 0, non_negative());
     c.output.log_interval = t->quantity("log_interval", dim::time, c.output.log_interval, positive());
+    c.output.checkpoint_interval =
+        t->quantity("checkpoint_interval", dim::time, c.output.checkpoint_interval, positive());
     t->finish();
   }
 

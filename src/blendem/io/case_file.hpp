@@ -12,6 +12,7 @@ struct OutputSettings {
   double series_interval = 1e-3;    // s of simulated time between time-series rows
   double snapshot_interval = 0;     // s of simulated time between snapshots; 0: only the last
   double log_interval = 10;         // s of wall-clock between log lines without a terminal
+  double checkpoint_interval = 600; // s of wall-clock between checkpoints (and one at the end)
 };
 
 struct Case {

@@ -10,8 +10,11 @@ namespace blendem {
 
 class TimeSeriesWriter {
  public:
-  // Creates (truncates) `path` and writes the header. Throws on failure.
+  // Creates (truncates) `path` and writes the header; or, to continue a
+  // resumed run, keeps the rows up to `resume_time` (s) and appends after them.
+  // Throws on failure.
   TimeSeriesWriter(const std::string& path, const Model& model);
+  TimeSeriesWriter(const std::string& path, double resume_time, double time_step);
   void append(const Model& model, const State& state, double kinetic_energy, std::size_t leaks);
 
  private:

@@ -1,0 +1,162 @@
+#include "blendem/app/run_loop.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "blendem/app/progress.hpp"
+#include "blendem/app/signals.hpp"
+#include "blendem/core/version.hpp"
+#include "blendem/integrate/step.hpp"
+#include "blendem/io/atomic_file.hpp"
+#include "blendem/io/checkpoint.hpp"
+#include "blendem/io/snapshot.hpp"
+#include "blendem/io/time_series.hpp"
+#include "blendem/walls/leaks.hpp"
+
+namespace fs = std::filesystem;
+
+namespace blendem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string snapshot_name(std::uint64_t step) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "snapshot_%09llu.bin", static_cast<unsigned long long>(step));
+  return buf;
+}
+
+nlohmann::json summary_of(const RunSetup& s, const std::string& status, const std::string& failure, double wall,
+                          std::uint64_t steps_this_session, std::size_t leaks) {
+  const Model& model = s.run_case.model;
+  const State& state = s.state;
+  const double rate = wall > 0 ? static_cast<double>(steps_this_session) * state.particles.size() / wall : 0;
+  nlohmann::json j = {
+      {"case", s.run_case.name},
+      {"case_file", s.run_case.file},
+      {"version", kVersion},
+      {"status", status},
+      {"resumed", s.resumed},
+      {"threads", s.threads},
+      {"particles", state.particles.size()},
+      {"steps", state.step},
+      {"simulated_time_s", state.time},
+      {"time_step_s", model.time_step},
+      {"wall_time_s", wall},
+      {"particle_steps_per_second", rate},
+      {"final_kinetic_energy_J", state.initialized ? kinetic_energy(state) : 0.0},
+      {"leaks", leaks},
+      {"neighbor_rebuilds", state.rebuilds},
+      {"max_overlap_fraction", state.diagnostics.max_overlap_fraction},
+  };
+  if (!failure.empty()) j["failure"] = failure;
+  for (int p = 0; p < kPhaseCount; ++p) j["phase_seconds"][kPhaseNames[p]] = state.timers.seconds[p];
+  for (std::size_t b = 0; b < model.bodies.size() && b < state.loads.size(); ++b) {
+    const BodyLoad& l = state.loads[b];
+    j["bodies"][model.bodies[b].name] = {
+        {"torque_Nm", l.torque}, {"power_W", l.power}, {"force_N", {l.force.x, l.force.y, l.force.z}}};
+  }
+  return j;
+}
+
+}  // namespace
+
+int run_loop(RunSetup& s, const RunOptions& options) {
+  const Case& c = s.run_case;
+  const Model& model = c.model;
+  State& state = s.state;
+  const fs::path out(s.out_dir);
+  const std::string checkpoint = (out / "checkpoint.bin").string();
+  const double dt = model.time_step;
+  const auto total_steps = static_cast<std::uint64_t>(std::llround(c.duration / dt));
+  const auto series_every = std::max<std::uint64_t>(1, std::llround(c.output.series_interval / dt));
+  const std::uint64_t snapshot_every =
+      c.output.snapshot_interval > 0 ? std::max<std::uint64_t>(1, std::llround(c.output.snapshot_interval / dt)) : 0;
+  spdlog::info("blendem {} — {} case '{}' at step {}, {} particles, {} threads, output in {}", kVersion,
+               s.resumed ? "resuming" : "starting", c.name, state.step, state.particles.size(), s.threads, s.out_dir);
+  install_stop_handlers();
+
+  const auto wall_start = Clock::now();
+  const std::uint64_t first_step = state.step;
+  std::string status = "finished", failure;
+  std::size_t leaks = 0;
+  int code = kExitOk;
+  try {
+    std::unique_ptr<TimeSeriesWriter> series;
+    if (s.resumed) {
+      series = std::make_unique<TimeSeriesWriter>((out / "series.csv").string(), state.time, dt);
+      leaks = count_leaks(model, state);
+    } else {
+      series = std::make_unique<TimeSeriesWriter>((out / "series.csv").string(), model);
+      initialize(model, state);
+      leaks = count_leaks(model, state);
+      series->append(model, state, kinetic_energy(state), leaks);
+      write_snapshot((out / "snapshots" / snapshot_name(0)).string(), state);
+    }
+    Progress progress(c.duration, state.particles.size(), c.output.log_interval, options.quiet);
+    progress.update(state.time, state.step, leaks);
+    auto last_checkpoint = Clock::now();
+    while (state.step < total_steps) {
+      if (stop_requested() || (options.stop_at_step > 0 && state.step >= options.stop_at_step)) {
+        progress.finish();
+        write_checkpoint(checkpoint, state, s.case_hash);
+        status = "interrupted";
+        failure = stop_requested() ? "stopped by signal " + std::to_string(stop_signal())
+                                   : std::string("stopped by --stop-at-step");
+        spdlog::warn("{} at step {}, t = {:.6g} s; checkpoint written. Continue with: blendem run --resume {}",
+                     failure, state.step, state.time, s.out_dir);
+        code = kExitInterrupted;
+        break;
+      }
+      step(model, state);
+      if (state.step % series_every == 0 || state.step == total_steps) {
+        leaks = count_leaks(model, state);
+        series->append(model, state, kinetic_energy(state), leaks);
+      }
+      if ((snapshot_every && state.step % snapshot_every == 0) || state.step == total_steps)
+        write_snapshot((out / "snapshots" / snapshot_name(state.step)).string(), state);
+      if (std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= c.output.checkpoint_interval) {
+        write_checkpoint(checkpoint, state, s.case_hash);
+        last_checkpoint = Clock::now();
+      }
+      progress.update(state.time, state.step, leaks, state.step == total_steps);
+    }
+    if (code == kExitOk) {
+      progress.finish();
+      write_checkpoint(checkpoint, state, s.case_hash);
+    }
+  } catch (const StepFault& e) {
+    status = "stopped by a runtime guard";
+    failure = e.what();
+    spdlog::error("run stopped: {} (the last good checkpoint is kept)", e.what());
+    code = kExitFailure;
+  } catch (const std::runtime_error& e) {
+    status = "stopped by an I/O failure";
+    failure = e.what();
+    spdlog::error("run stopped: {} (the last good checkpoint is kept)", e.what());
+    code = kExitFailure;
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  const nlohmann::json summary = summary_of(s, status, failure, wall, state.step - first_step, leaks);
+  try {
+    write_file_atomically((out / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
+  } catch (const std::runtime_error& e) {
+    spdlog::error("{}", e.what());
+    if (code == kExitOk) code = kExitFailure;
+  }
+  if (code == kExitOk) {
+    std::printf("%s: %llu steps of %zu particles in %.1f s (%.3g particle-steps/s), final kinetic energy %.4g J, "
+                "%zu leaks\n",
+                c.name.c_str(), static_cast<unsigned long long>(state.step), state.particles.size(), wall,
+                summary["particle_steps_per_second"].get<double>(), kinetic_energy(state), leaks);
+    std::printf("outputs in %s: summary.json, series.csv, run.log, snapshots/, checkpoint.bin\n", s.out_dir.c_str());
+  }
+  return code;
+}
+
+}  // namespace blendem

@@ -1,0 +1,229 @@
+#include "blendem/io/checkpoint.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "blendem/core/version.hpp"
+#include "blendem/io/atomic_file.hpp"
+#include "blendem/io/case_error.hpp"
+
+namespace blendem {
+namespace {
+
+constexpr char kMagic[8] = {'B', 'L', 'N', 'D', 'C', 'K', 'P', 'T'};
+
+class Writer {
+ public:
+  template <class T>
+  void put(const T& v) {
+    const char* p = reinterpret_cast<const char*>(&v);
+    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+  }
+  template <class T>
+  void put_array(const std::vector<T>& v) {
+    put(static_cast<std::uint64_t>(v.size()));
+    const char* p = reinterpret_cast<const char*>(v.data());
+    bytes_.insert(bytes_.end(), p, p + v.size() * sizeof(T));
+  }
+  const std::vector<char>& bytes() const { return bytes_; }
+
+ private:
+  std::vector<char> bytes_;
+};
+
+class Reader {
+ public:
+  Reader(const std::vector<char>& bytes, std::string path) : bytes_(bytes), path_(std::move(path)) {}
+  template <class T>
+  void get(T& v) {
+    need(sizeof(T));
+    std::memcpy(&v, bytes_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+  }
+  template <class T>
+  void get_array(std::vector<T>& v, std::uint64_t expected = UINT64_MAX) {
+    std::uint64_t n = 0;
+    get(n);
+    if (expected != UINT64_MAX && n != expected) throw InputError(path_ + ": corrupt checkpoint (array sizes disagree)");
+    if (n > (bytes_.size() - at_) / sizeof(T)) throw InputError(path_ + ": truncated checkpoint");
+    v.resize(n);
+    std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));
+    at_ += n * sizeof(T);
+  }
+  bool done() const { return at_ == bytes_.size(); }
+
+ private:
+  void need(std::size_t n) const {
+    if (bytes_.size() - at_ < n) throw InputError(path_ + ": truncated checkpoint");
+  }
+  const std::vector<char>& bytes_;
+  std::string path_;
+  std::size_t at_ = 0;
+};
+
+std::string padded_version() {
+  std::string v(kVersion);
+  v.resize(16, '\0');
+  return v;
+}
+
+}  // namespace
+
+std::uint64_t content_hash(const void* data, std::size_t size, std::uint64_t seed) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::uint64_t h = seed;
+  for (std::size_t i = 0; i < size; ++i) {
+    h ^= p[i];
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+std::uint64_t file_content_hash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open");
+  std::stringstream s;
+  s << in.rdbuf();
+  const std::string text = s.str();
+  return content_hash(text.data(), text.size());
+}
+
+void write_checkpoint(const std::string& path, const State& state, std::uint64_t case_hash) {
+  const ParticleStore& p = state.particles;
+  Writer w;
+  w.put(state.time);
+  w.put(state.step);
+  w.put(state.rebuilds);
+  w.put_array(p.id);
+  w.put_array(p.type);
+  w.put_array(p.radius);
+  w.put_array(p.inv_mass);
+  w.put_array(p.inv_inertia);
+  w.put_array(p.position);
+  w.put_array(p.velocity);
+  w.put_array(p.angular_velocity);
+  w.put_array(p.force);
+  w.put_array(p.torque);
+  // Field by field: the struct's padding would make the file's bytes vary.
+  std::vector<std::int32_t> slot_shape(p.wall_slots.size());
+  std::vector<Vec3> slot_spring(p.wall_slots.size());
+  for (std::size_t k = 0; k < p.wall_slots.size(); ++k) {
+    slot_shape[k] = p.wall_slots[k].shape;
+    slot_spring[k] = p.wall_slots[k].tangential_displacement;
+  }
+  w.put_array(slot_shape);
+  w.put_array(slot_spring);
+  const NeighborList& list = state.neighbors;
+  w.put(list.skin);
+  w.put_array(list.offsets);
+  w.put_array(list.neighbors);
+  w.put_array(list.partner_id);
+  w.put_array(list.tangential);
+  w.put_array(list.built_at);
+  w.put_array(state.loads);
+  w.put(state.diagnostics.contacts);
+  w.put(state.diagnostics.wall_contacts);
+  w.put(state.diagnostics.max_overlap_fraction);
+  w.put(state.diagnostics.max_speed);
+
+  const std::vector<char>& payload = w.bytes();
+  const std::string version = padded_version();
+  const std::uint64_t size = payload.size(), hash = content_hash(payload.data(), payload.size());
+  write_file_atomically(
+      path,
+      [&](std::ostream& out) {
+        out.write(kMagic, 8);
+        out.write(reinterpret_cast<const char*>(&kCheckpointVersion), 4);
+        const std::uint32_t reserved = 0;
+        out.write(reinterpret_cast<const char*>(&reserved), 4);
+        out.write(reinterpret_cast<const char*>(&case_hash), 8);
+        out.write(version.data(), 16);
+        out.write(reinterpret_cast<const char*>(&size), 8);
+        out.write(reinterpret_cast<const char*>(&hash), 8);
+        out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+      },
+      true);
+}
+
+void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& state) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": no checkpoint to resume from");
+  char magic[8];
+  std::uint32_t version = 0, reserved = 0;
+  std::uint64_t stored_case = 0, size = 0, hash = 0;
+  char written_by[17] = {};
+  in.read(magic, 8);
+  in.read(reinterpret_cast<char*>(&version), 4);
+  in.read(reinterpret_cast<char*>(&reserved), 4);
+  in.read(reinterpret_cast<char*>(&stored_case), 8);
+  in.read(written_by, 16);
+  in.read(reinterpret_cast<char*>(&size), 8);
+  in.read(reinterpret_cast<char*>(&hash), 8);
+  if (!in || std::memcmp(magic, kMagic, 8) != 0) throw InputError(path + ": not a blendem checkpoint");
+  if (version != kCheckpointVersion)
+    throw InputError(path + ": checkpoint format version " + std::to_string(version) + " (written by blendem " +
+                     written_by + "); this blendem reads version " + std::to_string(kCheckpointVersion));
+  if (stored_case != case_hash)
+    throw InputError(path + ": the checkpoint belongs to another case (the case file has changed since it was "
+                            "written)");
+  if (size > (std::uint64_t{1} << 40)) throw InputError(path + ": corrupt checkpoint header");
+  std::vector<char> payload(size);
+  if (!in.read(payload.data(), static_cast<std::streamsize>(size))) throw InputError(path + ": truncated checkpoint");
+  if (content_hash(payload.data(), payload.size()) != hash)
+    throw InputError(path + ": corrupt checkpoint (checksum mismatch)");
+
+  Reader r(payload, path);
+  State s;
+  r.get(s.time);
+  r.get(s.step);
+  r.get(s.rebuilds);
+  ParticleStore& p = s.particles;
+  r.get_array(p.id);
+  const std::uint64_t n = p.id.size();
+  r.get_array(p.type, n);
+  r.get_array(p.radius, n);
+  r.get_array(p.inv_mass, n);
+  r.get_array(p.inv_inertia, n);
+  r.get_array(p.position, n);
+  r.get_array(p.velocity, n);
+  r.get_array(p.angular_velocity, n);
+  r.get_array(p.force, n);
+  r.get_array(p.torque, n);
+  std::vector<std::int32_t> slot_shape;
+  std::vector<Vec3> slot_spring;
+  r.get_array(slot_shape, n * kWallSlots);
+  r.get_array(slot_spring, n * kWallSlots);
+  p.wall_slots.resize(n * kWallSlots);
+  for (std::size_t k = 0; k < p.wall_slots.size(); ++k) p.wall_slots[k] = {slot_shape[k], slot_spring[k]};
+  NeighborList& list = s.neighbors;
+  r.get(list.skin);
+  r.get_array(list.offsets, n + 1);
+  r.get_array(list.neighbors);
+  const std::uint64_t entries = list.neighbors.size();
+  r.get_array(list.partner_id, entries);
+  r.get_array(list.tangential, entries);
+  r.get_array(list.built_at, n);
+  r.get_array(s.loads);
+  r.get(s.diagnostics.contacts);
+  r.get(s.diagnostics.wall_contacts);
+  r.get(s.diagnostics.max_overlap_fraction);
+  r.get(s.diagnostics.max_speed);
+  if (!r.done()) throw InputError(path + ": corrupt checkpoint (trailing bytes)");
+  // The checksum catches damage; these catch a file that is consistent but wrong.
+  if (list.offsets.front() != 0 || list.offsets.back() != entries)
+    throw InputError(path + ": corrupt checkpoint (neighbor list)");
+  for (std::size_t i = 0; i < n; ++i)
+    if (list.offsets[i] > list.offsets[i + 1]) throw InputError(path + ": corrupt checkpoint (neighbor list)");
+  for (std::uint32_t j : list.neighbors)
+    if (j >= n) throw InputError(path + ": corrupt checkpoint (neighbor index)");
+  std::vector<char> seen(n, 0);
+  for (std::uint32_t id : p.id) {
+    if (id >= n || seen[id]) throw InputError(path + ": corrupt checkpoint (particle ids)");
+    seen[id] = 1;
+  }
+  state = std::move(s);
+}
+
+}  // namespace blendem

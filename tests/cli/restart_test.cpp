@@ -1,0 +1,168 @@
+// Exact restart through the command line: a run stopped and resumed, or
+// killed at random moments and resumed each time, ends bitwise where the
+// uninterrupted run ends; a checkpoint that fails to write (full disk) leaves
+// the previous one loadable.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kExe = BLENDEM_EXE;
+const std::string kReference = BLENDEM_SOURCE_DIR "/cases/reference.toml";
+
+int run(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " " + kExe + " " + args + " >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+class Restart : public ::testing::Test {
+ protected:
+  fs::path dir = fs::temp_directory_path() / ("blendem_restart_" + std::to_string(::getpid()));
+  fs::path case_file = dir / "case.toml";
+  void SetUp() override {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::string text = read_all(kReference);
+    auto set = [&](const std::string& from, const std::string& to) {
+      const auto at = text.find(from);
+      ASSERT_NE(at, std::string::npos) << from;
+      text.replace(at, from.size(), to);
+    };
+    set("duration = \"0.01 s\"", "duration = \"0.06 s\"");
+    set("checkpoint_interval = \"10 min\"", "checkpoint_interval = \"0.05 s\"");
+    std::ofstream(case_file) << text;
+    ASSERT_EQ(run("run " + case_file.string() + " -q --out " + (dir / "straight").string()), 0);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir);
+  }
+  void expect_same_end(const fs::path& out) {
+    const std::string a = read_all(dir / "straight" / "checkpoint.bin"), b = read_all(out / "checkpoint.bin");
+    ASSERT_FALSE(a.empty());
+    EXPECT_TRUE(a == b) << "final checkpoints differ";
+    EXPECT_EQ(read_all(dir / "straight" / "series.csv"), read_all(out / "series.csv"));
+    const std::string last = "snapshots/snapshot_000006000.bin";
+    EXPECT_EQ(read_all(dir / "straight" / last), read_all(out / last));
+  }
+};
+
+TEST_F(Restart, StopAndResumeHalfwayIsBitwiseIdentical) {
+  const fs::path out = dir / "stopped";
+  ASSERT_EQ(run("run " + case_file.string() + " -q --stop-at-step 2000 --out " + out.string()), 3);
+  ASSERT_EQ(run("run -q --resume " + out.string()), 0);
+  expect_same_end(out);
+}
+
+TEST_F(Restart, ResumeOnOtherThreadCountIsBitwiseIdentical) {
+  const fs::path out = dir / "threads";
+  ASSERT_EQ(run("run " + case_file.string() + " -q --threads 1 --stop-at-step 1500 --out " + out.string()), 3);
+  ASSERT_EQ(run("run -q --threads 2 --resume " + out.string()), 0);
+  expect_same_end(out);
+}
+
+TEST_F(Restart, KilledAtFiveRandomMomentsAndResumedIsBitwiseIdentical) {
+  const fs::path out = dir / "killed";
+  std::mt19937 rng(2026);
+  std::uniform_int_distribution<int> delay_ms(100, 350);
+  int kills = 0;
+  for (int attempt = 0; attempt < 40 && kills < 5; ++attempt) {
+    const bool resume = fs::exists(out / "checkpoint.bin");
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      ::freopen("/dev/null", "w", stdout);
+      ::freopen("/dev/null", "w", stderr);
+      if (resume)
+        ::execl(kExe.c_str(), kExe.c_str(), "run", "-q", "--resume", out.c_str(), nullptr);
+      else
+        ::execl(kExe.c_str(), kExe.c_str(), "run", "-q", "--force", "--out", out.c_str(), case_file.c_str(), nullptr);
+      ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "run failed on its own";
+      break;  // it finished before we could kill it
+    }
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    ++kills;
+  }
+  EXPECT_EQ(kills, 5) << "the run was too quick to be killed five times";
+  ASSERT_EQ(run("run -q --resume " + out.string()), 0);
+  expect_same_end(out);
+}
+
+TEST_F(Restart, SigtermAndSigintWriteACheckpointAndExitWithCodeThree) {
+  for (int sig : {SIGTERM, SIGINT}) {
+    const fs::path out = dir / ("signal" + std::to_string(sig));
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      ::freopen("/dev/null", "w", stdout);
+      ::freopen("/dev/null", "w", stderr);
+      ::execl(kExe.c_str(), kExe.c_str(), "run", "-q", "--out", out.c_str(), case_file.c_str(), nullptr);
+      ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ::kill(pid, sig);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping";
+    EXPECT_EQ(WEXITSTATUS(status), 3);
+    EXPECT_NE(read_all(out / "run.log").find("checkpoint written"), std::string::npos);
+    ASSERT_EQ(run("run -q --resume " + out.string()), 0);
+    expect_same_end(out);
+  }
+}
+
+TEST_F(Restart, FullDiskDuringCheckpointStopsClearlyAndKeepsThePreviousOne) {
+  const fs::path out = dir / "full";
+  ASSERT_EQ(run("run " + case_file.string() + " -q --stop-at-step 1000 --out " + out.string()), 3);
+  const std::string good = read_all(out / "checkpoint.bin");
+  // The next checkpoint runs out of space half way.
+  const int code = run("run -q --resume " + out.string(), "BLENDEM_TEST_DISK_BYTES=" + std::to_string(good.size() / 2));
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(read_all(out / "run.log").find("no space left"), std::string::npos);
+  EXPECT_EQ(read_all(out / "checkpoint.bin"), good) << "the previous checkpoint was damaged";
+  for (const auto& entry : fs::directory_iterator(out))
+    EXPECT_EQ(entry.path().extension(), entry.path().extension() == ".partial" ? ".none" : entry.path().extension())
+        << "left a partial file: " << entry.path();
+  ASSERT_EQ(run("run -q --resume " + out.string()), 0);
+  expect_same_end(out);
+}
+
+TEST_F(Restart, RefusesACheckpointOfAnotherCaseOrAGarbledOne) {
+  const fs::path out = dir / "other";
+  ASSERT_EQ(run("run " + case_file.string() + " -q --stop-at-step 500 --out " + out.string()), 3);
+  const std::string ckpt = read_all(out / "checkpoint.bin");
+  std::ofstream(out / "case.toml", std::ios::app) << "\n# edited\n";
+  EXPECT_EQ(run("run -q --resume " + out.string()), 2);  // another case
+  std::ofstream(out / "case.toml") << read_all(case_file);
+  std::ofstream(out / "checkpoint.bin", std::ios::binary) << ckpt.substr(0, ckpt.size() / 3);
+  EXPECT_EQ(run("run -q --resume " + out.string()), 2);  // truncated
+  std::string flipped = ckpt;
+  flipped[flipped.size() / 2] ^= 0x5a;
+  std::ofstream(out / "checkpoint.bin", std::ios::binary) << flipped;
+  EXPECT_EQ(run("run -q --resume " + out.string()), 2);  // corrupt
+  EXPECT_EQ(run("run -q --resume " + (dir / "nowhere").string()), 2);
+}
+
+}  // namespace
