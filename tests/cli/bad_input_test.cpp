@@ -134,8 +134,22 @@ TEST_F(BadCase, TooManyParticlesToFit) {
   expect_one_line_error(o, "particles.count");
   EXPECT_FALSE(fs::exists(dir / "out")) << "a failed start must not create outputs";
 }
-TEST_F(BadCase, UnknownCommandLineOption) { EXPECT_EQ(run("run --frobnicate x.toml").code, 2); }
-TEST_F(BadCase, BadThreadCount) { EXPECT_EQ(run("run " + kReference + " --threads 0").code, 2); }
+TEST_F(BadCase, UnknownCommandLineOption) { expect_one_line_error(run("run --frobnicate x.toml"), "frobnicate"); }
+TEST_F(BadCase, BadThreadCount) { expect_one_line_error(run("run " + kReference + " --threads 0"), "threads"); }
+TEST_F(BadCase, NoCommand) { expect_one_line_error(run(""), "subcommand"); }
+TEST_F(BadCase, RunWithoutCase) { expect_one_line_error(run("run"), "case file"); }
+
+TEST_F(BadCase, RuntimeGuardStopsWithADiagnosticAndExitCodeOne) {
+  // Beads thrown at the floor far faster than the case allows.
+  const fs::path out = dir / "guard";
+  std::ofstream(dir / "case.toml") << edited("initial_velocity = [0, 0, 0]", "initial_velocity = [0, -40, 0]");
+  const Outcome o = run("run " + (dir / "case.toml").string() + " -q --out " + out.string());
+  EXPECT_EQ(o.code, 1);
+  std::ifstream in(out / "summary.json");
+  const std::string summary{std::istreambuf_iterator<char>(in), {}};
+  EXPECT_NE(summary.find("runtime guard"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("particle id"), std::string::npos) << summary;
+}
 
 TEST_F(BadCase, ExistingOutputIsNotOverwrittenWithoutForce) {
   const fs::path out = dir / "out";

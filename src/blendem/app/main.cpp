@@ -62,9 +62,16 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitBadInput;
+    // One line, like every other input error.
+    std::fprintf(stderr, "blendem: error: %s (see blendem --help)\n", e.what());
+    return kExitBadInput;
   }
   if (*run_cmd) return run_command(run);
   if (*check_cmd) return check_command(check_file);
