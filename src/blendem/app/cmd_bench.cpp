@@ -40,15 +40,16 @@ int bench_command(const BenchOptions& options) {
   const double n = static_cast<double>(state.particles.size());
   const double rate = n * options.steps / wall;
   const double bytes = static_cast<double>(state.particles.bytes() + state.neighbors.bytes() + state.grid.bytes());
-  const double coordination = (2.0 * state.diagnostics.contacts + state.diagnostics.wall_contacts) / n;
+  const double coordination = 2.0 * state.diagnostics.contacts / n;  // particle–particle
+  const double wall_contacts = state.diagnostics.wall_contacts / n;
   std::printf("blendem %s bench: %zu beads (box %.1f mm), %d steps, %d threads\n", kVersion,
               state.particles.size(), bed.box_side * 1e3, options.steps, threads);
   std::printf("  particle-steps/s      %.4g\n", rate);
   std::printf("  ns per particle-step  %.2f\n", 1e9 / rate);
   std::printf("  s per step            %.4g\n", wall / options.steps);
   std::printf("  bytes per particle    %.0f\n", bytes / n);
-  std::printf("  contacts per particle %.2f (neighbor entries %.2f)\n", coordination,
-              state.neighbors.entry_count() / n);
+  std::printf("  contacts per particle %.2f particle-particle + %.3f wall (neighbor entries %.2f)\n", coordination,
+              wall_contacts, state.neighbors.entry_count() / n);
   std::printf("  list rebuilds         %llu\n", static_cast<unsigned long long>(state.rebuilds - rebuilds_before));
   nlohmann::json out = {{"version", kVersion},         {"particles", state.particles.size()},
                         {"steps", options.steps},      {"threads", threads},

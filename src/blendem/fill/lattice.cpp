@@ -7,7 +7,11 @@ namespace blendem {
 
 std::vector<Vec3> lattice_positions(const LatticeSpec& spec) {
   const Vec3 extent = spec.hi - spec.lo;
-  const auto count_along = [&](double e) { return e < 0 ? 0L : static_cast<long>(std::floor(e / spec.spacing)) + 1; };
+  // The small allowance keeps a region that is an exact multiple of the spacing
+  // from losing its last row to rounding.
+  const auto count_along = [&](double e) {
+    return e < 0 ? 0L : static_cast<long>(std::floor(e / spec.spacing + 1e-9)) + 1;
+  };
   const long nx = count_along(extent.x), ny = count_along(extent.y), nz = count_along(extent.z);
   std::mt19937_64 rng(spec.seed);
   std::uniform_real_distribution<double> jitter(-spec.jitter, spec.jitter);

@@ -19,7 +19,8 @@ ReferenceBed reference_bed_unsettled(std::size_t particles) {
   ReferenceBed bed;
   const double layers = std::floor(kHeight / kSpacing);  // 50
   const double per_side = std::ceil(std::sqrt(static_cast<double>(particles) / layers));
-  bed.box_side = per_side * kSpacing;
+  // 45 columns of 1.65 mm in the peers' 75 mm box: the lattice plus 0.75 mm.
+  bed.box_side = per_side * kSpacing + 0.75e-3;
   Material m;  // Table 1
   Model& model = bed.model;
   model.materials.materials = {m};
@@ -31,8 +32,8 @@ ReferenceBed reference_bed_unsettled(std::size_t particles) {
   model.neighbor.skin = 0.1 * m.diameter;
   model.build_contact_laws();
   const double first = 0.5 * kSpacing;
-  LatticeSpec lattice{{first, first, first}, {bed.box_side - 0.5 * kSpacing, kHeight, bed.box_side - 0.5 * kSpacing},
-                      kSpacing, kJitter, particles, 42};
+  const double last = first + (per_side - 1) * kSpacing;
+  LatticeSpec lattice{{first, first, first}, {last, kHeight, last}, kSpacing, kJitter, particles, 42};
   add_particles(bed.state.particles, model.materials, 0, lattice_positions(lattice));
   return bed;
 }
@@ -40,7 +41,7 @@ ReferenceBed reference_bed_unsettled(std::size_t particles) {
 ReferenceBed reference_bed(std::size_t particles, const std::string& cache_dir, void (*log)(const std::string&)) {
   ReferenceBed bed = reference_bed_unsettled(particles);
   const std::string cache =
-      (std::filesystem::path(cache_dir) / ("bed_" + std::to_string(particles) + "_v1.snap")).string();
+      (std::filesystem::path(cache_dir) / ("bed_" + std::to_string(particles) + "_v2.snap")).string();
   if (std::filesystem::exists(cache)) {
     Snapshot s = read_snapshot(cache);
     ParticleStore& p = bed.state.particles;
@@ -63,8 +64,14 @@ ReferenceBed reference_bed(std::size_t particles, const std::string& cache_dir, 
   settling.bodies[0].restitution = 0.3;
   settling.build_contact_laws();
   initialize(settling, bed.state);
-  while (bed.state.time < 0.08 || (bed.state.diagnostics.max_speed > 0.01 && bed.state.time < 0.4))
-    step(settling, bed.state);
+  // At rest for a benchmark: root-mean-square speed below 5 mm/s (a few beads
+  // at the surface may still rattle), after the lattice has had time to fall.
+  const double n = static_cast<double>(bed.state.particles.size());
+  const double rest_energy = 0.5 * bed.model.materials.materials[0].mass() * 0.005 * 0.005 * n;
+  while (bed.state.time < 0.06 || (bed.state.time < 0.15 && kinetic_energy(bed.state) > rest_energy))
+    for (int s = 0; s < 100; ++s) step(settling, bed.state);
+  log("settled after " + std::to_string(bed.state.time) + " s, max speed " +
+      std::to_string(bed.state.diagnostics.max_speed) + " m/s");
   std::filesystem::create_directories(cache_dir);
   write_snapshot(cache, bed.state);
   State settled;
