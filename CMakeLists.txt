@@ -47,3 +47,8 @@ if(BLENDEM_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+option(BLENDEM_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(BLENDEM_FUZZ)
+  add_subdirectory(fuzz)
+endif()

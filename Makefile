@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 PACKAGES := $(shell sed -e 's/\#.*//' packages.txt | tr -s ' \n' ' ')
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build run test bench asan clean
+.PHONY: all deps configure build run test bench asan tsan fuzz clean
 
 all: build
 
@@ -44,5 +44,30 @@ asan: deps
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure
 
+# The threaded tests under ThreadSanitizer. clang with LLVM's OpenMP runtime,
+# whose Archer tool tells TSan about OpenMP's barriers (libgomp's are invisible
+# to it and would be reported as races).
+TSAN_TESTS := Determinism|VerletList|Energy|Drum|Restart
+tsan: deps
+	cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBLENDEM_BENCH=OFF \
+	  -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_CXX_FLAGS="-fsanitize=thread"
+	cmake --build build-tsan -j $(JOBS)
+	cd build-tsan && OMP_TOOL_LIBRARIES=$$(ls /usr/lib/llvm-14/lib/libarcher.so) TSAN_OPTIONS="halt_on_error=1" \
+	  ctest --output-on-failure -R "$(TSAN_TESTS)"
+
+# libFuzzer on the case parser and the checkpoint/snapshot readers, each for
+# FUZZ_SECONDS (default 30 min), in parallel; the corpora in fuzz/corpus/ grow.
+FUZZ_SECONDS ?= 1800
+fuzz: deps
+	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBLENDEM_BENCH=OFF -DBLENDEM_TESTS=OFF \
+	  -DBLENDEM_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14 \
+	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined"
+	cmake --build build-fuzz -j $(JOBS) --target case_parser_fuzzer checkpoint_fuzzer
+	build-fuzz/fuzz/case_parser_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=8192 \
+	  fuzz/corpus/case_parser cases > build-fuzz/case_parser.log 2>&1 & \
+	build-fuzz/fuzz/checkpoint_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=65536 \
+	  fuzz/corpus/checkpoint > build-fuzz/checkpoint.log 2>&1; \
+	wait; tail -n 3 build-fuzz/case_parser.log build-fuzz/checkpoint.log
+
 clean:
-	rm -rf $(BUILD) build-asan
+	rm -rf $(BUILD) build-asan build-tsan build-fuzz

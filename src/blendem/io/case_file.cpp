@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "blendem/contact/damping.hpp"
@@ -112,7 +113,15 @@ void read_body(CaseTable& t, Model& model, const Material& material, Bounds& dom
 }  // namespace
 
 Case load_case(const std::string& file) {
-  const toml::table root_table = parse_case_file(file);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file + ": cannot open the case file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return load_case_text(buffer.str(), file);
+}
+
+Case load_case_text(const std::string& text, const std::string& file) {
+  const toml::table root_table = parse_case_text(text, file);
   CaseTable root(root_table, "", file);
   Case c;
   c.file = file;

@@ -27,5 +27,7 @@ struct Case {
 
 // Reads and checks `file`; throws InputError naming file, line and key.
 Case load_case(const std::string& file);
+// The same for the text of a case; `file` names it in messages.
+Case load_case_text(const std::string& text, const std::string& file);
 
 }  // namespace blendem

@@ -167,7 +167,10 @@ toml::table parse_case_file(const std::string& file) {
   if (!in) throw InputError(file + ": cannot open the case file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  return parse_case_text(buffer.str(), file);
+}
+
+toml::table parse_case_text(const std::string& text, const std::string& file) {
   if (text.find('\0') != std::string::npos) throw InputError(file + ": not a text file (it holds NUL bytes)");
   try {
     return toml::parse(text, file);

@@ -63,5 +63,7 @@ class CaseTable {
 
 // Parses a case file; syntax errors become InputError with file and line.
 toml::table parse_case_file(const std::string& file);
+// The same for text already read; `file` names it in messages.
+toml::table parse_case_text(const std::string& text, const std::string& file);
 
 }  // namespace blendem

@@ -168,7 +168,13 @@ void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& st
   if (stored_case != case_hash)
     throw InputError(path + ": the checkpoint belongs to another case (the case file has changed since it was "
                             "written)");
-  if (size > (std::uint64_t{1} << 40)) throw InputError(path + ": corrupt checkpoint header");
+  // Never trust a declared size before comparing it with the file's.
+  const std::streamoff here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff end = in.tellg();
+  in.seekg(here);
+  if (here < 0 || end < here || size != static_cast<std::uint64_t>(end - here))
+    throw InputError(path + ": truncated or corrupt checkpoint (its size does not match its header)");
   std::vector<char> payload(size);
   if (!in.read(payload.data(), static_cast<std::streamsize>(size))) throw InputError(path + ": truncated checkpoint");
   if (content_hash(payload.data(), payload.size()) != hash)

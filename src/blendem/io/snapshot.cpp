@@ -71,7 +71,14 @@ Snapshot read_snapshot(const std::string& path) {
                      std::to_string(kSnapshotVersion));
   get(in, reserved, path);
   get(in, n, path);
-  if (n > 200'000'000) throw InputError(path + ": implausible particle count " + std::to_string(n));
+  // The arrays take 84 bytes a particle after the 40-byte header; a count that
+  // the file cannot hold is refused before anything is allocated.
+  const std::streamoff here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff end = in.tellg();
+  in.seekg(here);
+  if (n != static_cast<std::uint64_t>(end - 40) / 84 || static_cast<std::uint64_t>(end - 40) % 84 != 0)
+    throw InputError(path + ": truncated or corrupt snapshot (its size does not match its particle count)");
   get(in, s.time, path);
   get(in, s.step, path);
   get_array(in, s.id, n, path);
