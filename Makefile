@@ -55,19 +55,20 @@ tsan: deps
 	cd build-tsan && OMP_TOOL_LIBRARIES=$$(ls /usr/lib/llvm-14/lib/libarcher.so) TSAN_OPTIONS="halt_on_error=1" \
 	  ctest --output-on-failure -R "$(TSAN_TESTS)"
 
-# libFuzzer on the case parser and the checkpoint/snapshot readers, each for
-# FUZZ_SECONDS (default 30 min), in parallel; the corpora in fuzz/corpus/ grow.
+# libFuzzer on the case parser, the checkpoint/snapshot readers and the STL
+# reader, all three at once for FUZZ_SECONDS (default 30 min); the corpora in
+# fuzz/corpus/ grow, and a crash is written to build-fuzz/ as crash-*.
 FUZZ_SECONDS ?= 1800
+FUZZERS := case_parser checkpoint mesh_reader
 fuzz: deps
 	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBLENDEM_BENCH=OFF -DBLENDEM_TESTS=OFF \
 	  -DBLENDEM_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14 \
 	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined"
-	cmake --build build-fuzz -j $(JOBS) --target case_parser_fuzzer checkpoint_fuzzer
-	build-fuzz/fuzz/case_parser_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=8192 \
-	  fuzz/corpus/case_parser cases > build-fuzz/case_parser.log 2>&1 & \
-	build-fuzz/fuzz/checkpoint_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=65536 \
-	  fuzz/corpus/checkpoint > build-fuzz/checkpoint.log 2>&1; \
-	wait; tail -n 3 build-fuzz/case_parser.log build-fuzz/checkpoint.log
+	cmake --build build-fuzz -j $(JOBS) --target $(addsuffix _fuzzer,$(FUZZERS))
+	for f in $(FUZZERS); do \
+	  (cd build-fuzz && fuzz/$${f}_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=65536 \
+	    ../fuzz/corpus/$$f > $$f.log 2>&1; echo "$$f exit $$?" >> $$f.log) & \
+	done; wait; for f in $(FUZZERS); do tail -n 2 build-fuzz/$$f.log; done
 
 clean:
 	rm -rf $(BUILD) build-asan build-tsan build-fuzz
