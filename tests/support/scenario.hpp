@@ -38,6 +38,4 @@ inline unsigned add_box(Model& model, Vec3 lo, Vec3 hi, double restitution, doub
   return b;
 }
 
-inline double mass_of(const Material& m) { return m.mass(); }
-
 }  // namespace blendem::test

@@ -101,6 +101,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
     Progress progress(c.duration, state.particles.size(), c.output.log_interval, options.quiet);
     progress.update(state.time, state.step, leaks);
     auto last_checkpoint = Clock::now();
+    bool warned_lost_histories = false;
     while (state.step < total_steps) {
       if (stop_requested() || (options.stop_at_step > 0 && state.step >= options.stop_at_step)) {
         progress.finish();
@@ -115,6 +116,11 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       }
       step(model, state);
       if (state.step % series_every == 0 || state.step == total_steps) {
+        if (state.diagnostics.lost_wall_histories > 0 && !warned_lost_histories) {
+          spdlog::warn("a bead touched more than {} wall shapes at once at t = {:.6g} s; the extra contacts run "
+                       "without tangential history", kWallSlots, state.time);
+          warned_lost_histories = true;
+        }
         leaks = count_leaks(model, state);
         series->append(model, state, kinetic_energy(state), leaks);
       }

@@ -12,12 +12,6 @@ void Model::build_contact_laws() {
       wall_law.push_back(wall_contact_law(m, body.restitution, body.friction, materials.clamp_normal));
 }
 
-unsigned Model::body_of_shape(unsigned shape) const {
-  for (unsigned b = 0; b < bodies.size(); ++b)
-    if (shape >= bodies[b].first_shape && shape < bodies[b].first_shape + bodies[b].shape_count) return b;
-  return static_cast<unsigned>(bodies.size());
-}
-
 double body_distance_at_rest(const Model& model, unsigned body, Vec3 r_world) {
   const Body& b = model.bodies[body];
   double phi = std::numeric_limits<double>::infinity();

@@ -38,8 +38,6 @@ struct Model {
   // Fills wall_law and the pair laws from materials and bodies; call after
   // changing either.
   void build_contact_laws();
-  // The shape index that owns a global shape index.
-  unsigned body_of_shape(unsigned shape) const;
 };
 
 // Signed distance of the union of a body's shapes (minimum), world frame, at rest.

@@ -24,16 +24,21 @@ void CellGrid::configure(Vec3 lo, Vec3 hi, double min_cell) {
   cell_start.assign(cell_count() + 1, 0);
 }
 
-std::uint32_t CellGrid::cell_index(Vec3 r) const {
+void CellGrid::cell_coords(Vec3 r, int& cx, int& cy, int& cz) const {
   const double inv = 1.0 / cell_size;
   auto clamp_cell = [](double v, int n) {
     if (!(v >= 0)) return 0;  // also NaN
     const int c = static_cast<int>(v);
     return c >= n ? n - 1 : c;
   };
-  const int cx = clamp_cell((r.x - origin.x) * inv, nx);
-  const int cy = clamp_cell((r.y - origin.y) * inv, ny);
-  const int cz = clamp_cell((r.z - origin.z) * inv, nz);
+  cx = clamp_cell((r.x - origin.x) * inv, nx);
+  cy = clamp_cell((r.y - origin.y) * inv, ny);
+  cz = clamp_cell((r.z - origin.z) * inv, nz);
+}
+
+std::uint32_t CellGrid::cell_index(Vec3 r) const {
+  int cx, cy, cz;
+  cell_coords(r, cx, cy, cz);
   return static_cast<std::uint32_t>((cz * ny + cy) * nx + cx);
 }
 

@@ -21,7 +21,9 @@ struct CellGrid {
   // Sizes the grid over [lo, hi] with cells no smaller than `min_cell` (m).
   void configure(Vec3 lo, Vec3 hi, double min_cell);
   std::size_t cell_count() const { return static_cast<std::size_t>(nx) * ny * nz; }
-  // Cell index of a position; positions outside the domain fall in edge cells.
+  // Cell coordinates and index of a position; positions outside the domain
+  // (and NaN) fall in edge cells.
+  void cell_coords(Vec3 r, int& cx, int& cy, int& cz) const;
   std::uint32_t cell_index(Vec3 r) const;
   void assign(std::span<const Vec3> positions);
   std::size_t bytes() const;

@@ -16,15 +16,8 @@ namespace {
 // Calls visit(j) for every candidate j near particle i, in a fixed order.
 template <class Visit>
 void for_each_candidate(const CellGrid& grid, Vec3 r, Visit&& visit) {
-  const double inv = 1.0 / grid.cell_size;
-  auto cell_coord = [](double v, int n) {
-    if (!(v >= 0)) return 0;
-    const int c = static_cast<int>(v);
-    return c >= n ? n - 1 : c;
-  };
-  const int cx = cell_coord((r.x - grid.origin.x) * inv, grid.nx);
-  const int cy = cell_coord((r.y - grid.origin.y) * inv, grid.ny);
-  const int cz = cell_coord((r.z - grid.origin.z) * inv, grid.nz);
+  int cx, cy, cz;
+  grid.cell_coords(r, cx, cy, cz);
   for (int z = std::max(0, cz - 1); z <= std::min(grid.nz - 1, cz + 1); ++z)
     for (int y = std::max(0, cy - 1); y <= std::min(grid.ny - 1, cy + 1); ++y)
       for (int x = std::max(0, cx - 1); x <= std::min(grid.nx - 1, cx + 1); ++x) {

@@ -4,15 +4,8 @@ namespace blendem {
 
 std::size_t add_particle(ParticleStore& store, const MaterialTable& materials, unsigned type, Vec3 position,
                          Vec3 velocity, Vec3 angular_velocity) {
-  const Material& m = materials.materials.at(type);
   const std::size_t i = store.size();
-  store.resize(i + 1);
-  store.id[i] = static_cast<std::uint32_t>(i);
-  store.type[i] = static_cast<std::uint16_t>(type);
-  store.radius[i] = 0.5 * m.diameter;
-  store.inv_mass[i] = 1.0 / m.mass();
-  store.inv_inertia[i] = 1.0 / m.inertia();
-  store.position[i] = position;
+  add_particles(store, materials, type, std::span<const Vec3>(&position, 1));
   store.velocity[i] = velocity;
   store.angular_velocity[i] = angular_velocity;
   return i;
