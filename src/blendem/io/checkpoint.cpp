@@ -49,7 +49,7 @@ class Reader {
     if (expected != UINT64_MAX && n != expected) throw InputError(path_ + ": corrupt checkpoint (array sizes disagree)");
     if (n > (bytes_.size() - at_) / sizeof(T)) throw InputError(path_ + ": truncated checkpoint");
     v.resize(n);
-    std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));  // data() may be null when empty
     at_ += n * sizeof(T);
   }
   bool done() const { return at_ == bytes_.size(); }
