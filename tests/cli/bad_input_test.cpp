@@ -149,6 +149,7 @@ TEST_F(BadCase, RuntimeGuardStopsWithADiagnosticAndExitCodeOne) {
   const std::string summary{std::istreambuf_iterator<char>(in), {}};
   EXPECT_NE(summary.find("runtime guard"), std::string::npos) << summary;
   EXPECT_NE(summary.find("particle id"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("in contact with wall 'box'"), std::string::npos) << summary;
 }
 
 TEST_F(BadCase, ExistingOutputIsNotOverwrittenWithoutForce) {

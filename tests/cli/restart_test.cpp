@@ -21,10 +21,22 @@ namespace {
 const std::string kExe = BLENDEM_EXE;
 const std::string kReference = BLENDEM_SOURCE_DIR "/cases/reference.toml";
 
+std::string last_stderr;  // of the last run()
+
 int run(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " " + kExe + " " + args + " >/dev/null 2>&1";
+  const std::string errfile = (fs::temp_directory_path() / "blendem_restart_stderr.txt").string();
+  const std::string cmd = env + " " + kExe + " " + args + " >/dev/null 2>" + errfile;
   const int status = std::system(cmd.c_str());
+  std::ifstream in(errfile);
+  last_stderr.assign(std::istreambuf_iterator<char>(in), {});
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A refusal is one line that names the checkpoint and the problem.
+void expect_refusal(int code, const std::string& needle) {
+  EXPECT_EQ(code, 2) << last_stderr;
+  EXPECT_NE(last_stderr.find(needle), std::string::npos) << last_stderr;
+  EXPECT_EQ(last_stderr.find('\n'), last_stderr.size() - 1) << "not one line: " << last_stderr;
 }
 
 std::string read_all(const fs::path& p) {
@@ -48,8 +60,11 @@ class Restart : public ::testing::Test {
     set("duration = \"0.01 s\"", "duration = \"0.06 s\"");
     set("checkpoint_interval = \"10 min\"", "checkpoint_interval = \"0.05 s\"");
     std::ofstream(case_file) << text;
+    const auto start = std::chrono::steady_clock::now();
     ASSERT_EQ(run("run " + case_file.string() + " -q --out " + (dir / "straight").string()), 0);
+    straight_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
+  double straight_ms = 0;  // wall time of the uninterrupted run
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir);
   }
@@ -79,8 +94,11 @@ TEST_F(Restart, ResumeOnOtherThreadCountIsBitwiseIdentical) {
 
 TEST_F(Restart, KilledAtFiveRandomMomentsAndResumedIsBitwiseIdentical) {
   const fs::path out = dir / "killed";
+  // Each attempt runs for 5–15% of the straight run's time before the kill, so
+  // five kills always come before the end, however fast the machine is.
   std::mt19937 rng(2026);
-  std::uniform_int_distribution<int> delay_ms(100, 350);
+  std::uniform_real_distribution<double> share(0.05, 0.15);
+  auto delay_ms = [&](std::mt19937& g) { return static_cast<int>(30 + share(g) * straight_ms); };
   int kills = 0;
   for (int attempt = 0; attempt < 40 && kills < 5; ++attempt) {
     const bool resume = fs::exists(out / "checkpoint.bin");
@@ -121,7 +139,8 @@ TEST_F(Restart, SigtermAndSigintWriteACheckpointAndExitWithCodeThree) {
       ::execl(kExe.c_str(), kExe.c_str(), "run", "-q", "--out", out.c_str(), case_file.c_str(), nullptr);
       ::_exit(127);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    // A third of the way through, whatever the speed of the machine.
+    std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(30 + straight_ms / 3)));
     ::kill(pid, sig);
     int status = 0;
     ::waitpid(pid, &status, 0);
@@ -154,15 +173,19 @@ TEST_F(Restart, RefusesACheckpointOfAnotherCaseOrAGarbledOne) {
   ASSERT_EQ(run("run " + case_file.string() + " -q --stop-at-step 500 --out " + out.string()), 3);
   const std::string ckpt = read_all(out / "checkpoint.bin");
   std::ofstream(out / "case.toml", std::ios::app) << "\n# edited\n";
-  EXPECT_EQ(run("run -q --resume " + out.string()), 2);  // another case
+  expect_refusal(run("run -q --resume " + out.string()), "another case");
   std::ofstream(out / "case.toml") << read_all(case_file);
   std::ofstream(out / "checkpoint.bin", std::ios::binary) << ckpt.substr(0, ckpt.size() / 3);
-  EXPECT_EQ(run("run -q --resume " + out.string()), 2);  // truncated
+  expect_refusal(run("run -q --resume " + out.string()), "truncated");
   std::string flipped = ckpt;
   flipped[flipped.size() / 2] ^= 0x5a;
   std::ofstream(out / "checkpoint.bin", std::ios::binary) << flipped;
-  EXPECT_EQ(run("run -q --resume " + out.string()), 2);  // corrupt
-  EXPECT_EQ(run("run -q --resume " + (dir / "nowhere").string()), 2);
+  expect_refusal(run("run -q --resume " + out.string()), "checksum");
+  std::string other_version = ckpt;
+  other_version[8] = 9;
+  std::ofstream(out / "checkpoint.bin", std::ios::binary) << other_version;
+  expect_refusal(run("run -q --resume " + out.string()), "format version 9");
+  expect_refusal(run("run -q --resume " + (dir / "nowhere").string()), "not a blendem run folder");
 }
 
 }  // namespace

@@ -30,6 +30,7 @@ struct PairTerms {
   Vec3 force, torque;
   std::uint32_t contacts = 0;
   double max_overlap_fraction = 0;
+  std::uint32_t max_overlap_partner = 0;  // array index of the partner in the deepest contact
 };
 
 // Sum of the contacts of particle i with its listed partners.
@@ -72,7 +73,10 @@ BLENDEM_HD inline PairTerms pair_forces_of(std::uint32_t i, const ParticleView& 
     out.torque += cross(-Ri * n, f.tangential);
     ++out.contacts;
     const double fraction = g.overlap / (2.0 * (Ri < Rj ? Ri : Rj));
-    if (fraction > out.max_overlap_fraction) out.max_overlap_fraction = fraction;
+    if (fraction > out.max_overlap_fraction) {
+      out.max_overlap_fraction = fraction;
+      out.max_overlap_partner = j;
+    }
   }
   return out;
 }
@@ -82,6 +86,7 @@ struct WallTerms {
   std::uint32_t contacts = 0;
   std::uint32_t lost_histories = 0;
   double max_overlap_fraction = 0;
+  std::uint32_t max_overlap_shape = 0;  // global shape index of the deepest wall contact
 };
 
 // Finds the history slot of `shape` among a particle's wall slots, or claims a
@@ -144,7 +149,10 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
     out.torque += cross(-R * n, f.tangential);
     ++out.contacts;
     const double fraction = g.overlap / (2.0 * R);
-    if (fraction > out.max_overlap_fraction) out.max_overlap_fraction = fraction;
+    if (fraction > out.max_overlap_fraction) {
+      out.max_overlap_fraction = fraction;
+      out.max_overlap_shape = s;
+    }
     load.force -= f.force;
     load.torque += dot(cross(arm, f.force), pose.axis);
     load.power += dot(f.force, wall_velocity);

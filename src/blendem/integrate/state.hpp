@@ -33,6 +33,9 @@ struct BlockDiagnostics {
   std::uint64_t lost_wall_histories = 0;     // more wall contacts than slots
   double max_overlap_fraction = 0;
   std::uint32_t max_overlap_particle = 0;    // array index
+  // The partner of that contact: a particle's array index, or a wall shape.
+  std::uint32_t max_overlap_partner = 0;
+  bool max_overlap_with_wall = false;
   double max_speed2 = 0;
   std::uint32_t fastest_particle = 0;
   bool found_nan = false;
@@ -45,6 +48,8 @@ struct StepDiagnostics {
   std::uint64_t lost_wall_histories = 0;
   double max_overlap_fraction = 0;  // of diameter
   std::uint32_t max_overlap_particle = 0;
+  std::uint32_t max_overlap_partner = 0;  // particle index, or shape index when with a wall
+  bool max_overlap_with_wall = false;
   double max_speed = 0;             // m/s
   std::uint32_t fastest_particle = 0;
   bool found_nan = false;

@@ -71,6 +71,8 @@ void pair_forces(const Model& model, State& state) {
       if (t.max_overlap_fraction > diag.max_overlap_fraction) {
         diag.max_overlap_fraction = t.max_overlap_fraction;
         diag.max_overlap_particle = static_cast<std::uint32_t>(i);
+        diag.max_overlap_partner = t.max_overlap_partner;
+        diag.max_overlap_with_wall = false;
       }
     }
   }
@@ -103,6 +105,8 @@ void wall_forces(const Model& model, State& state) {
       if (t.max_overlap_fraction > diag.max_overlap_fraction) {
         diag.max_overlap_fraction = t.max_overlap_fraction;
         diag.max_overlap_particle = static_cast<std::uint32_t>(i);
+        diag.max_overlap_partner = t.max_overlap_shape;
+        diag.max_overlap_with_wall = true;
       }
     }
   }
@@ -144,6 +148,8 @@ void gather_diagnostics(const Model& model, State& state) {
     if (b.max_overlap_fraction > d.max_overlap_fraction) {
       d.max_overlap_fraction = b.max_overlap_fraction;
       d.max_overlap_particle = b.max_overlap_particle;
+      d.max_overlap_partner = b.max_overlap_partner;
+      d.max_overlap_with_wall = b.max_overlap_with_wall;
     }
     if (b.max_speed2 > max_speed2) {
       max_speed2 = b.max_speed2;
@@ -173,6 +179,15 @@ std::string describe_particle(const State& state, std::uint32_t i) {
   return out.str();
 }
 
+std::string describe_partner(const Model& model, const State& state) {
+  const StepDiagnostics& d = state.diagnostics;
+  if (!d.max_overlap_with_wall) return "particle id " + std::to_string(state.particles.id[d.max_overlap_partner]);
+  for (const Body& b : model.bodies)
+    if (d.max_overlap_partner >= b.first_shape && d.max_overlap_partner < b.first_shape + b.shape_count)
+      return "wall '" + b.name + "' (its shape " + std::to_string(d.max_overlap_partner - b.first_shape) + ")";
+  return "a wall";
+}
+
 void check_guards(const Model& model, const State& state) {
   const StepDiagnostics& d = state.diagnostics;
   if (d.found_nan) throw StepFault("non-finite value: " + describe_particle(state, d.nan_particle));
@@ -186,7 +201,7 @@ void check_guards(const Model& model, const State& state) {
     std::ostringstream out;
     out << "overlap of " << 100 * d.max_overlap_fraction << "% of the diameter, above the limit of "
         << 100 * model.guards.max_overlap_fraction << "% (guards.max_overlap): "
-        << describe_particle(state, d.max_overlap_particle)
+        << describe_particle(state, d.max_overlap_particle) << ", in contact with " << describe_partner(model, state)
         << "; the time step may be too large or a wall moves too fast";
     throw StepFault(out.str());
   }
