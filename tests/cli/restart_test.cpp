@@ -13,6 +13,7 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -30,6 +31,19 @@ int run(const std::string& args, const std::string& env = "") {
   std::ifstream in(errfile);
   last_stderr.assign(std::istreambuf_iterator<char>(in), {});
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Starts blendem with `args` in the background, output discarded.
+pid_t spawn(std::vector<std::string> args) {
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  ::freopen("/dev/null", "w", stdout);
+  ::freopen("/dev/null", "w", stderr);
+  std::vector<char*> argv{const_cast<char*>(kExe.c_str())};
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ::execv(kExe.c_str(), argv.data());
+  ::_exit(127);
 }
 
 // A refusal is one line that names the checkpoint and the problem.
@@ -101,18 +115,10 @@ TEST_F(Restart, KilledAtFiveRandomMomentsAndResumedIsBitwiseIdentical) {
   auto delay_ms = [&](std::mt19937& g) { return static_cast<int>(30 + share(g) * straight_ms); };
   int kills = 0;
   for (int attempt = 0; attempt < 40 && kills < 5; ++attempt) {
-    const bool resume = fs::exists(out / "checkpoint.bin");
-    const pid_t pid = ::fork();
+    const pid_t pid = fs::exists(out / "checkpoint.bin")
+                          ? spawn({"run", "-q", "--resume", out.string()})
+                          : spawn({"run", "-q", "--force", "--out", out.string(), case_file.string()});
     ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      ::freopen("/dev/null", "w", stdout);
-      ::freopen("/dev/null", "w", stderr);
-      if (resume)
-        ::execl(kExe.c_str(), kExe.c_str(), "run", "-q", "--resume", out.c_str(), nullptr);
-      else
-        ::execl(kExe.c_str(), kExe.c_str(), "run", "-q", "--force", "--out", out.c_str(), case_file.c_str(), nullptr);
-      ::_exit(127);
-    }
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     int status = 0;
     if (::waitpid(pid, &status, WNOHANG) == pid) {
@@ -131,14 +137,8 @@ TEST_F(Restart, KilledAtFiveRandomMomentsAndResumedIsBitwiseIdentical) {
 TEST_F(Restart, SigtermAndSigintWriteACheckpointAndExitWithCodeThree) {
   for (int sig : {SIGTERM, SIGINT}) {
     const fs::path out = dir / ("signal" + std::to_string(sig));
-    const pid_t pid = ::fork();
+    const pid_t pid = spawn({"run", "-q", "--out", out.string(), case_file.string()});
     ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      ::freopen("/dev/null", "w", stdout);
-      ::freopen("/dev/null", "w", stderr);
-      ::execl(kExe.c_str(), kExe.c_str(), "run", "-q", "--out", out.c_str(), case_file.c_str(), nullptr);
-      ::_exit(127);
-    }
     // A third of the way through, whatever the speed of the machine.
     std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(30 + straight_ms / 3)));
     ::kill(pid, sig);

@@ -69,6 +69,14 @@ void write_file_atomically(const std::string& path, const std::function<void(std
     std::remove(temp.c_str());
     throw std::runtime_error(path + ": cannot rename into place: " + std::strerror(errno));
   }
+  // The rename lives in the folder: sync it too, so that a power cut cannot
+  // bring back the old name.
+  const std::string folder = std::filesystem::path(path).parent_path().string();
+  const int dir_fd = ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dir_fd >= 0) {
+    ::fsync(dir_fd);
+    ::close(dir_fd);
+  }
 }
 
 }  // namespace blendem
