@@ -138,6 +138,9 @@ TEST_F(BadCase, UnknownCommandLineOption) { expect_one_line_error(run("run --fro
 TEST_F(BadCase, BadThreadCount) { expect_one_line_error(run("run " + kReference + " --threads 0"), "threads"); }
 TEST_F(BadCase, NoCommand) { expect_one_line_error(run(""), "subcommand"); }
 TEST_F(BadCase, RunWithoutCase) { expect_one_line_error(run("run"), "case file"); }
+TEST_F(BadCase, ResumeWithOut) {
+  expect_one_line_error(run("run --resume " + dir.string() + " --out " + (dir / "x").string()), "--out");
+}
 
 TEST_F(BadCase, RuntimeGuardStopsWithADiagnosticAndExitCodeOne) {
   // Beads thrown at the floor far faster than the case allows.

@@ -92,6 +92,8 @@ int run_command(const RunOptions& options) {
   try {
     if (options.resume_dir.empty() && options.case_file.empty())
       throw InputError("give a case file, or --resume DIR to continue a run");
+    if (!options.resume_dir.empty() && !options.out_dir.empty())
+      throw InputError("--resume continues the run in its own folder; --out cannot be given with it");
     setup = options.resume_dir.empty() ? start_new(options) : start_resumed(options);
   } catch (const InputError& e) {
     std::fprintf(stderr, "blendem: error: %s\n", e.what());
