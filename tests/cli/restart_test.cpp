@@ -162,8 +162,7 @@ TEST_F(Restart, FullDiskDuringCheckpointStopsClearlyAndKeepsThePreviousOne) {
   EXPECT_NE(read_all(out / "run.log").find("no space left"), std::string::npos);
   EXPECT_EQ(read_all(out / "checkpoint.bin"), good) << "the previous checkpoint was damaged";
   for (const auto& entry : fs::directory_iterator(out))
-    EXPECT_EQ(entry.path().extension(), entry.path().extension() == ".partial" ? ".none" : entry.path().extension())
-        << "left a partial file: " << entry.path();
+    EXPECT_NE(entry.path().extension(), ".partial") << "left a partial file: " << entry.path();
   ASSERT_EQ(run("run -q --resume " + out.string()), 0);
   expect_same_end(out);
 }

@@ -138,7 +138,7 @@ TriangleMesh load_wall_mesh(const std::string& path, double metres_per_unit, con
         << "\"; is the unit right? (expected between 0.1 mm and 100 m)";
     throw InputError(out.str());
   }
-  // Degenerate: below a millionth of the mean triangle area.
+  // Degenerate: below 10⁻¹² of the mean triangle area (or a repeated vertex).
   const MeshReport r = inspect_mesh(mesh, 1e-12 * mesh.area() / mesh.faces.size());
   if (r.degenerate_faces)
     throw InputError(path + ": " + std::to_string(r.degenerate_faces) +
