@@ -18,6 +18,11 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# Debian installs OpenVDB's find module beside its libraries.
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_compile_options(-Wall -Wextra -Wno-unknown-pragmas)
 # sqrt without errno lets the compiler inline it; nothing in blendem reads errno
@@ -32,7 +37,7 @@ list(FILTER BLENDEM_LIB_SOURCES EXCLUDE REGEX ".*/app/.*")
 add_library(blendem_lib STATIC ${BLENDEM_LIB_SOURCES})
 target_include_directories(blendem_lib PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(blendem_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus spdlog::spdlog
-                                         nlohmann_json::nlohmann_json)
+                                         nlohmann_json::nlohmann_json OpenVDB::openvdb PkgConfig::CAIRO)
 configure_file(src/blendem/core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/blendem/core/version.hpp)
 
 file(GLOB BLENDEM_APP_SOURCES CONFIGURE_DEPENDS src/blendem/app/*.cpp)

@@ -24,7 +24,7 @@ void BM_CapsuleSample(benchmark::State& state) {
   const Shape capsule{ShapeKind::capsule, {0, 0, 0}, {0, 0, 0.1}, 0.003};
   Vec3 r{0.004, 0.001, 0.05};
   for (auto _ : state) {
-    DistanceSample s = sample_shape(capsule, r);
+    DistanceSample s = sample_shape(capsule, nullptr, r);
     benchmark::DoNotOptimize(s);
     r.z += 1e-9;
   }

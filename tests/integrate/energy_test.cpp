@@ -22,7 +22,7 @@ double total_energy(const Model& model, const State& state) {
       if (overlap > 0) energy += 0.5 * k * overlap * overlap;
     }
     for (const Shape& s : model.shapes) {
-      const double overlap = p.radius[i] - sample_shape(s, p.position[i]).distance;
+      const double overlap = p.radius[i] - sample_shape(s, nullptr, p.position[i]).distance;
       if (overlap > 0) energy += 0.5 * k * overlap * overlap;
     }
   }

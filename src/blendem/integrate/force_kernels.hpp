@@ -116,7 +116,7 @@ BLENDEM_HD inline void release_wall_slot(WallContactSlot* slots, std::int32_t sh
 // body's share of the load into `load`.
 template <class Load>
 BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, const Shape* shapes,
-                                      unsigned first_shape, unsigned shape_count, const BodyPose& pose,
+                                      const SdfGridView* grids, unsigned first_shape, unsigned shape_count, const BodyPose& pose,
                                       bool moving, const ContactLaw& law, bool nominal_masses, double dt,
                                       WallTerms& out, Load& load) {
   const Vec3 r = p.position[i];
@@ -124,7 +124,7 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
   WallContactSlot* slots = p.wall_slots + static_cast<std::size_t>(i) * kWallSlots;
   const Vec3 r_body = moving ? transpose_times(pose.rotation, r - pose.axis_point) + pose.axis_point : r;
   for (unsigned s = first_shape; s < first_shape + shape_count; ++s) {
-    const DistanceSample sample = sample_shape(shapes[s], r_body);
+    const DistanceSample sample = sample_shape(shapes[s], grids, r_body);
     if (sample.distance >= R) {
       release_wall_slot(slots, static_cast<std::int32_t>(s));
       continue;

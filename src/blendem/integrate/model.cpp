@@ -16,7 +16,7 @@ double body_distance_at_rest(const Model& model, unsigned body, Vec3 r_world) {
   const Body& b = model.bodies[body];
   double phi = std::numeric_limits<double>::infinity();
   for (unsigned s = b.first_shape; s < b.first_shape + b.shape_count; ++s)
-    phi = std::min(phi, sample_shape(model.shapes[s], r_world).distance);
+    phi = std::min(phi, sample_shape(model.shapes[s], model.grids.data(), r_world).distance);
   return phi;
 }
 

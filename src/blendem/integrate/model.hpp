@@ -2,6 +2,7 @@
 // The model: everything a case fixes before the run (materials, bodies and
 // their shapes, Δt, gravity, neighbor and guard settings). Kernels read it by
 // const reference; it never changes during a run.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,10 @@ struct Model {
   MaterialTable materials;
   std::vector<Shape> shapes;              // body frame; bodies own ranges of it
   std::vector<Body> bodies;
+  // Baked SDFs: the owners, shared so that copies of a model share the data,
+  // and the views that kernels read (grids[k] views grid_store[k]).
+  std::vector<std::shared_ptr<const SdfGrid>> grid_store;
+  std::vector<SdfGridView> grids;
   std::vector<ContactLaw> wall_law;       // [body * material count + type]
   double time_step = 1e-5;                // s
   Vec3 gravity{0, -9.81, 0};              // m/s²
@@ -34,6 +39,12 @@ struct Model {
 
   const ContactLaw& wall(unsigned body, unsigned type) const {
     return wall_law[body * materials.count() + type];
+  }
+  // Adds a grid and returns its index for Shape::grid.
+  std::uint32_t add_grid(std::shared_ptr<const SdfGrid> grid) {
+    grids.push_back(grid->view());
+    grid_store.push_back(std::move(grid));
+    return static_cast<std::uint32_t>(grids.size() - 1);
   }
   // Fills wall_law and the pair laws from materials and bodies; call after
   // changing either.

@@ -94,7 +94,7 @@ void wall_forces(const Model& model, State& state) {
       WallTerms t;
       for (std::size_t k = 0; k < bodies; ++k) {
         const Body& body = model.bodies[k];
-        wall_forces_of(static_cast<std::uint32_t>(i), view, model.shapes.data(), body.first_shape,
+        wall_forces_of(static_cast<std::uint32_t>(i), view, model.shapes.data(), model.grids.data(), body.first_shape,
                        body.shape_count, state.poses[k], body.motion.enabled, model.wall(k, p.type[i]),
                        state.nominal_masses, dt, t, loads[k]);
       }

@@ -17,7 +17,7 @@ std::size_t count_leaks(const Model& model, const State& state) {
       const Vec3 r_body =
           body.motion.enabled ? transpose_times(pose.rotation, r - pose.axis_point) + pose.axis_point : r;
       for (unsigned s = body.first_shape; s < body.first_shape + body.shape_count; ++s)
-        if (sample_shape(model.shapes[s], r_body).distance < 0) return 1;
+        if (sample_shape(model.shapes[s], model.grids.data(), r_body).distance < 0) return 1;
     }
     return 0;
   });

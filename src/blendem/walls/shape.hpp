@@ -7,6 +7,8 @@
 
 #include "blendem/core/host_device.hpp"
 #include "blendem/core/vec3.hpp"
+#include "blendem/walls/distance_sample.hpp"
+#include "blendem/walls/sdf_grid.hpp"
 
 namespace blendem {
 
@@ -15,6 +17,7 @@ enum class ShapeKind : std::uint8_t {
   cylinder_interior,  // infinite cylinder; particles inside (a drum, a trough)
   cylinder_exterior,  // infinite solid cylinder; particles outside (a shaft)
   capsule,            // solid segment a–b swept by radius; particles outside
+  grid,               // a baked SDF, Model::grids[grid] (from a mesh)
 };
 
 struct Shape {
@@ -22,15 +25,13 @@ struct Shape {
   Vec3 point;      // m: plane point, a point on the cylinder axis, capsule end a
   Vec3 direction;  // unit: plane normal, cylinder axis; capsule: end b (m)
   double radius = 0;  // m: cylinder or capsule radius
+  std::uint32_t grid = 0;  // grid: index into the model's grid views
 };
 
-struct DistanceSample {
-  double distance = 0;  // m, signed
-  Vec3 gradient;        // unit length where defined
-};
-
-BLENDEM_HD inline DistanceSample sample_shape(const Shape& s, Vec3 r_body) {
+BLENDEM_HD inline DistanceSample sample_shape(const Shape& s, const SdfGridView* grids, Vec3 r_body) {
   switch (s.kind) {
+    case ShapeKind::grid:
+      return sample_grid(grids[s.grid], r_body);
     case ShapeKind::half_space:
       return {dot(r_body - s.point, s.direction), s.direction};
     case ShapeKind::cylinder_interior:
