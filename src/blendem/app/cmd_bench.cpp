@@ -8,16 +8,11 @@
 #include "blendem/app/commands.hpp"
 #include "blendem/core/version.hpp"
 #include "blendem/integrate/step.hpp"
+#include "blendem/io/cache_dir.hpp"
 #include "blendem/perf/reference_bed.hpp"
 
 namespace blendem {
 namespace {
-
-std::string default_cache() {
-  if (const char* c = std::getenv("BLENDEM_CACHE")) return c;
-  if (const char* h = std::getenv("HOME")) return std::string(h) + "/.cache/blendem";
-  return ".blendem-cache";
-}
 
 void log_line(const std::string& s) { std::fprintf(stderr, "bench: %s\n", s.c_str()); }
 
@@ -25,7 +20,7 @@ void log_line(const std::string& s) { std::fprintf(stderr, "bench: %s\n", s.c_st
 
 int bench_command(const BenchOptions& options) {
   const int threads = apply_thread_count(options.threads);
-  ReferenceBed bed = reference_bed(options.particles, options.cache_dir.empty() ? default_cache() : options.cache_dir,
+  ReferenceBed bed = reference_bed(options.particles, options.cache_dir.empty() ? default_cache_dir() : options.cache_dir,
                                    log_line);
   Model& model = bed.model;
   State& state = bed.state;

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace blendem {
 
@@ -29,6 +30,19 @@ struct BenchOptions {
   std::string json_file, cache_dir;
 };
 int bench_command(const BenchOptions& options);
+
+struct RibbonMixerOptions {
+  std::vector<std::string> settings;  // key=value
+  std::string out_dir;
+  bool force = false;
+};
+int ribbon_mixer_command(const RibbonMixerOptions& options);
+
+struct SdfOptions {
+  std::string mesh_file, out_file, unit = "mm", side = "outside", radius = "0.75 mm", spacing, band;
+  bool force = false;
+};
+int sdf_command(const SdfOptions& options);
 
 // Applies --threads (0: OMP_NUM_THREADS or all cores); returns the count used.
 int apply_thread_count(int threads);

@@ -6,6 +6,7 @@
 
 #include "blendem/app/commands.hpp"
 #include "blendem/core/version.hpp"
+#include "blendem/geometry/ribbon_mixer.hpp"
 
 int main(int argc, char** argv) {
   using namespace blendem;
@@ -60,6 +61,37 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--cache", bench.cache_dir,
                         "folder for the settled beds (default: $BLENDEM_CACHE or ~/.cache/blendem)");
 
+  CLI::App* geometry_cmd = app.add_subcommand("geometry", "Generate wall geometry.");
+  geometry_cmd->require_subcommand(1);
+  RibbonMixerOptions mixer;
+  std::string mixer_keys;
+  for (const MixerParameter& p : ribbon_mixer_parameters())
+    mixer_keys += std::string("\n  ") + p.key + ": " + p.help;
+  CLI::App* mixer_cmd = geometry_cmd->add_subcommand(
+      "ribbon-mixer",
+      "Write the reference ribbon mixer (SPEC §4) into --out: casing.stl and blade.stl (closed meshes, outward\n"
+      "normals, in mm), mixer.json (the parameters, in SI) and mixer.png (front and top views).\n"
+      "Parameters (--set key=value, a unit in the value, e.g. --set pitch=\"100 mm\"):\n  casing: trough or box" +
+          mixer_keys);
+  mixer_cmd->add_option("--set", mixer.settings, "key=value; may be repeated");
+  mixer_cmd->add_option("--out,-o", mixer.out_dir, "output folder")->required();
+  mixer_cmd->add_flag("--force", mixer.force, "replace existing files");
+
+  SdfOptions sdf;
+  CLI::App* sdf_cmd = app.add_subcommand(
+      "sdf",
+      "Bake a closed STL mesh into a signed distance grid by hand (a case bakes its meshes itself and caches\n"
+      "them). --out FILE.sdf writes blendem's grid (docs/FORMATS.md); FILE.vdb writes an OpenVDB level set to\n"
+      "look at (OpenVDB's sign: negative inside the mesh).");
+  sdf_cmd->add_option("mesh", sdf.mesh_file, "STL file, ASCII or binary")->required();
+  sdf_cmd->add_option("--out,-o", sdf.out_file, "output .sdf or .vdb file")->required();
+  sdf_cmd->add_option("--unit", sdf.unit, "length unit of the mesh coordinates (default mm)");
+  sdf_cmd->add_option("--side", sdf.side, "where the particles are: outside (a blade; default) or inside (a casing)");
+  sdf_cmd->add_option("--radius", sdf.radius, "bead radius the defaults follow (default \"0.75 mm\")");
+  sdf_cmd->add_option("--spacing", sdf.spacing, "grid spacing (default: radius/2)");
+  sdf_cmd->add_option("--band", sdf.band, "how far into free space φ is exact (default: radius + 2 spacings)");
+  sdf_cmd->add_flag("--force", sdf.force, "replace an existing output file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -76,5 +108,7 @@ int main(int argc, char** argv) {
   if (*run_cmd) return run_command(run);
   if (*check_cmd) return check_command(check_file);
   if (*bench_cmd) return bench_command(bench);
+  if (*mixer_cmd) return ribbon_mixer_command(mixer);
+  if (*sdf_cmd) return sdf_command(sdf);
   return kExitBadInput;
 }
