@@ -55,6 +55,13 @@ RunSetup start_new(const RunOptions& options) {
   fs::copy_file(options.case_file, copy, fs::copy_options::overwrite_existing, ec);
   if (ec) throw InputError(copy.string() + ": cannot copy the case: " + ec.message());
   s.case_hash = file_content_hash(copy.string());
+  // The meshes travel with the run, so that --resume reads the same walls.
+  if (!s.run_case.mesh_files.empty()) fs::create_directories(fs::path(s.out_dir) / "meshes", ec);
+  for (const std::string& mesh : s.run_case.mesh_files) {
+    const fs::path target = fs::path(s.out_dir) / "meshes" / fs::path(mesh).filename();
+    fs::copy_file(mesh, target, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw InputError(target.string() + ": cannot copy the mesh: " + ec.message());
+  }
   return s;
 }
 
@@ -66,7 +73,9 @@ RunSetup start_resumed(const RunOptions& options) {
   s.resumed = true;
   const std::string case_copy = (fs::path(s.out_dir) / "case.toml").string();
   if (!fs::exists(case_copy)) throw InputError(s.out_dir + ": not a blendem run folder (no case.toml)");
-  s.run_case = load_case(case_copy);
+  CaseLoadOptions load;
+  load.mesh_dir = (fs::path(s.out_dir) / "meshes").string();
+  s.run_case = load_case(case_copy, load);
   s.case_hash = file_content_hash(case_copy);
   read_checkpoint((fs::path(s.out_dir) / "checkpoint.bin").string(), s.case_hash, s.state);
   try {

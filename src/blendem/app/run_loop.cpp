@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "blendem/app/fill_phase.hpp"
 #include "blendem/app/progress.hpp"
 #include "blendem/app/signals.hpp"
 #include "blendem/core/version.hpp"
@@ -55,6 +57,7 @@ nlohmann::json summary_of(const RunSetup& s, const std::string& status, const st
       {"max_overlap_fraction", state.diagnostics.max_overlap_fraction},
   };
   if (!failure.empty()) j["failure"] = failure;
+  if (!s.fill.is_null()) j["fill"] = s.fill;
   for (int p = 0; p < kPhaseCount; ++p) j["phase_seconds"][kPhaseNames[p]] = state.timers.seconds[p];
   for (std::size_t b = 0; b < model.bodies.size() && b < state.loads.size(); ++b) {
     const BodyLoad& l = state.loads[b];
@@ -71,6 +74,11 @@ int run_loop(RunSetup& s, const RunOptions& options) {
   const Model& model = c.model;
   State& state = s.state;
   const fs::path out(s.out_dir);
+  if (s.resumed && fs::exists(out / "fill.json")) {
+    std::ifstream in(out / "fill.json");
+    s.fill = nlohmann::json::parse(in, nullptr, false);
+    if (s.fill.is_discarded()) s.fill = nullptr;
+  }
   const std::string checkpoint = (out / "checkpoint.bin").string();
   const double dt = model.time_step;
   const auto total_steps = static_cast<std::uint64_t>(std::llround(c.duration / dt));
@@ -93,7 +101,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       leaks = count_leaks(model, state);
     } else {
       series = std::make_unique<TimeSeriesWriter>((out / "series.csv").string(), model);
-      initialize(model, state);
+      s.fill = prepare_bed(c, state, s.out_dir);
       leaks = count_leaks(model, state);
       series->append(model, state, kinetic_energy(state), leaks);
       write_snapshot((out / "snapshots" / snapshot_name(0)).string(), state);
@@ -160,7 +168,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
                 "%zu leaks\n",
                 c.name.c_str(), static_cast<unsigned long long>(state.step), state.particles.size(), wall,
                 summary["particle_steps_per_second"].get<double>(), kinetic_energy(state), leaks);
-    std::printf("outputs in %s: summary.json, series.csv, run.log, snapshots/, checkpoint.bin\n", s.out_dir.c_str());
+    std::printf("outputs in %s: summary.json, series.csv, run.log, fill.json, labels.bin, snapshots/, checkpoint.bin\n", s.out_dir.c_str());
   }
   return code;
 }

@@ -1,4 +1,5 @@
 #pragma once
+#include <nlohmann/json.hpp>
 // The loop of `blendem run`: steps, outputs, checkpoints, signals, summary.
 #include <cstdint>
 #include <string>
@@ -16,6 +17,7 @@ struct RunSetup {
   std::uint64_t case_hash = 0;  // of the run folder's case.toml
   bool resumed = false;
   int threads = 1;
+  nlohmann::json fill;          // fill.json: the settled bed's report
 };
 
 int run_loop(RunSetup& setup, const RunOptions& options);

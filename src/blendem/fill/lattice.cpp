@@ -12,7 +12,12 @@ std::vector<Vec3> lattice_positions(const LatticeSpec& spec) {
   const auto count_along = [&](double e) {
     return e < 0 ? 0L : static_cast<long>(std::floor(e / spec.spacing + 1e-9)) + 1;
   };
-  const long nx = count_along(extent.x), ny = count_along(extent.y), nz = count_along(extent.z);
+  // FCC: layers half a cube apart, each a checkerboard of the half-cube grid.
+  const double step = spec.fcc ? spec.spacing / std::sqrt(2.0) : spec.spacing;
+  const auto count_fcc = [&](double e) { return e < 0 ? 0L : static_cast<long>(std::floor(e / step + 1e-9)) + 1; };
+  const long nx = spec.fcc ? count_fcc(extent.x) : count_along(extent.x);
+  const long ny = spec.fcc ? count_fcc(extent.y) : count_along(extent.y);
+  const long nz = spec.fcc ? count_fcc(extent.z) : count_along(extent.z);
   std::mt19937_64 rng(spec.seed);
   std::uniform_real_distribution<double> jitter(-spec.jitter, spec.jitter);
   std::vector<Vec3> out;
@@ -22,7 +27,8 @@ std::vector<Vec3> lattice_positions(const LatticeSpec& spec) {
     for (long z = 0; z < nz; ++z)
       for (long x = 0; x < nx; ++x) {
         if (spec.max_count && out.size() == spec.max_count) return out;
-        Vec3 r = spec.lo + Vec3{x * spec.spacing, y * spec.spacing, z * spec.spacing};
+        if (spec.fcc && (x + y + z) % 2 != 0) continue;
+        Vec3 r = spec.lo + Vec3{x * step, y * step, z * step};
         if (spec.jitter > 0) r += Vec3{jitter(rng), jitter(rng), jitter(rng)};
         out.push_back(r);
       }

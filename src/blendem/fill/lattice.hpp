@@ -14,6 +14,7 @@ struct LatticeSpec {
   double jitter = 0.07e-3;   // m, each coordinate displaced uniformly by ±jitter
   std::size_t max_count = 0;  // 0: fill the region
   std::uint64_t seed = 1;
+  bool fcc = false;  // face-centred cubic: `spacing` is the nearest neighbours' distance, 41% denser
 };
 
 // Centres fill x fastest, then z, then y (bottom layer first), so that a count

@@ -11,7 +11,7 @@ namespace blendem {
 State place_particles(const Model& model, const ParticleSpec& spec) {
   const double radius = 0.5 * model.materials.materials.at(0).diameter;
   const double clearance = radius + spec.jitter;
-  LatticeSpec lattice{spec.region_min, spec.region_max, spec.spacing, spec.jitter, 0, spec.seed};
+  LatticeSpec lattice{spec.region_min, spec.region_max, spec.spacing, spec.jitter, 0, spec.seed, spec.fcc};
   std::vector<Vec3> sites = free_positions(model, lattice_positions(lattice), clearance);
   if (sites.size() < spec.count)
     throw std::runtime_error("only " + std::to_string(sites.size()) + " of " + std::to_string(spec.count) +

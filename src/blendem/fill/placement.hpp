@@ -11,7 +11,8 @@ namespace blendem {
 struct ParticleSpec {
   std::size_t count = 1000;
   Vec3 region_min, region_max;  // m, where the lattice of centres is laid
-  double spacing = 0;           // m, lattice spacing (default 1.1·d)
+  double spacing = 0;           // m, lattice spacing (default 1.1·d): nearest neighbours' distance
+  bool fcc = false;             // face-centred cubic (denser) instead of simple cubic
   double jitter = 0;            // m, random displacement (default 0.05·d)
   std::uint64_t seed = 1;
   Vec3 initial_velocity;        // m/s

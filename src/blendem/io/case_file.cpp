@@ -7,7 +7,9 @@
 #include <sstream>
 
 #include "blendem/contact/damping.hpp"
+#include "blendem/io/cache_dir.hpp"
 #include "blendem/io/case_table.hpp"
+#include "blendem/io/case_walls.hpp"
 #include "blendem/walls/shape_builders.hpp"
 
 namespace blendem {
@@ -76,7 +78,14 @@ void read_shape(CaseTable& t, std::vector<Shape>& shapes, Bounds& bounds) {
   t.finish();
 }
 
-void read_body(CaseTable& t, Model& model, const Material& material, Bounds& domain) {
+void read_body(CaseTable& t, Model& model, const Material& material, Bounds& domain, const WallContext& ctx,
+               std::vector<PendingMesh>& pending, std::vector<std::string>& files) {
+  if (t.has("mesh")) {
+    const std::size_t before = model.bodies.size();
+    read_mesh_body(t, ctx, model, pending, files);
+    for (std::size_t b = before; b < model.bodies.size(); ++b) domain.add(model.bodies[b].bounds_min, model.bodies[b].bounds_max);
+    return;
+  }
   std::vector<Shape> shapes;
   Bounds bounds;
   const std::string name = t.text("name", "body" + std::to_string(model.bodies.size()));
@@ -112,15 +121,15 @@ void read_body(CaseTable& t, Model& model, const Material& material, Bounds& dom
 
 }  // namespace
 
-Case load_case(const std::string& file) {
+Case load_case(const std::string& file, const CaseLoadOptions& options) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open the case file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  return load_case_text(buffer.str(), file);
+  return load_case_text(buffer.str(), file, options);
 }
 
-Case load_case_text(const std::string& text, const std::string& file) {
+Case load_case_text(const std::string& text, const std::string& file, const CaseLoadOptions& options) {
   const toml::table root_table = parse_case_text(text, file);
   CaseTable root(root_table, "", file);
   Case c;
@@ -176,8 +185,18 @@ Case load_case_text(const std::string& text, const std::string& file) {
   }
 
   Bounds domain;
-  for (CaseTable& b : root.array_of_tables("body")) read_body(b, model, material, domain);
-  if (model.bodies.empty()) root.fail("", "the case has no [[body]]: particles would fall forever");
+  WallContext walls;
+  walls.case_dir = std::filesystem::path(file).parent_path().string();
+  walls.mesh_dir = options.mesh_dir;
+  walls.cache_dir = options.cache_dir == "-" ? default_cache_dir() : options.cache_dir;
+  walls.radius = 0.5 * d;
+  std::vector<PendingMesh> pending;
+  if (auto t = root.subtable("mixer")) {
+    read_mixer(*t, walls, model, pending);
+    for (const Body& b : model.bodies) domain.add(b.bounds_min, b.bounds_max);
+  }
+  for (CaseTable& b : root.array_of_tables("body")) read_body(b, model, material, domain, walls, pending, c.mesh_files);
+  if (model.bodies.empty()) root.fail("", "the case has no [[body]] and no [mixer]: particles would fall forever");
 
   ParticleSpec& p = c.particles;
   auto pt = root.subtable("particles");
@@ -187,6 +206,7 @@ Case load_case_text(const std::string& text, const std::string& file) {
   p.region_max = pt->vector("region_max", dim::length, domain.hi);
   if (!(p.region_max.x > p.region_min.x && p.region_max.y > p.region_min.y && p.region_max.z > p.region_min.z))
     pt->fail("region_max", "must exceed region_min in x, y and z");
+  p.fcc = pt->choice("lattice", "cubic", {"cubic", "fcc"}) == "fcc";
   p.spacing = pt->quantity("spacing", dim::length, 1.1 * d, positive());
   if (p.spacing < d) pt->fail("spacing", "must be at least the particle diameter, or beads start overlapping");
   p.jitter = pt->quantity("jitter", dim::length, 0.05 * d, non_negative());
@@ -196,11 +216,23 @@ Case load_case_text(const std::string& text, const std::string& file) {
   pt->finish();
   domain.add(p.region_min, p.region_max);
 
+  if (auto t = root.subtable("fill")) {
+    FillSettings& f = c.fill;
+    f.settle = t->boolean("settle", true);
+    f.rest_speed = t->quantity("rest_speed", dim::velocity, f.rest_speed, positive());
+    f.max_time = t->quantity("max_time", dim::time, f.max_time, positive());
+    f.check_interval = t->quantity("check_interval", dim::time, f.check_interval, positive());
+    if (f.check_interval < dt) t->fail("check_interval", "must be at least one time step");
+    t->finish();
+  }
+
   // Pad the domain so that beads at the walls are in interior cells.
   const Vec3 pad{2 * d, 2 * d, 2 * d};
   model.domain_min = domain.lo - pad;
   model.domain_max = domain.hi + pad;
   root.finish();
+  // Last, once every key is known to be good: baking takes seconds.
+  bake_pending_meshes(pending, walls, model);
   model.build_contact_laws();
   return c;
 }

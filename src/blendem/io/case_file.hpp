@@ -2,8 +2,10 @@
 // A case file (TOML) turned into a model and the run's settings, with every key
 // checked. The keys, defaults and units are listed in cases/reference.toml.
 #include <string>
+#include <vector>
 
 #include "blendem/fill/placement.hpp"
+#include "blendem/fill/settle.hpp"
 #include "blendem/integrate/model.hpp"
 
 namespace blendem {
@@ -21,13 +23,21 @@ struct Case {
   Model model;
   ParticleSpec particles;
   OutputSettings output;
+  FillSettings fill;
+  std::vector<std::string> mesh_files;  // resolved paths of the meshes the case reads
   double duration = 0.1;  // s of simulated time
   double critical_time_step = 0;  // s, Eq. 15 for the smallest particle
 };
 
+struct CaseLoadOptions {
+  std::string mesh_dir;       // read meshes from here by file name (a run folder's meshes/)
+  std::string cache_dir = "-";  // baked grids; "-": default_cache_dir(); empty: no cache
+};
+
 // Reads and checks `file`; throws InputError naming file, line and key.
-Case load_case(const std::string& file);
-// The same for the text of a case; `file` names it in messages.
-Case load_case_text(const std::string& text, const std::string& file);
+Case load_case(const std::string& file, const CaseLoadOptions& options = {});
+// The same for the text of a case; `file` names it in messages, and relative
+// mesh paths start from its folder.
+Case load_case_text(const std::string& text, const std::string& file, const CaseLoadOptions& options = {});
 
 }  // namespace blendem

@@ -1,0 +1,36 @@
+#include "blendem/fill/settle.hpp"
+
+#include <cmath>
+
+#include "blendem/integrate/step.hpp"
+
+namespace blendem {
+
+SettleReport settle_bed(const Model& model, State& state, const FillSettings& settings,
+                        const std::function<void(const SettleReport&)>& progress) {
+  Model still = model;  // the grids are shared, not copied
+  for (Body& b : still.bodies) b.motion.enabled = false;
+  double total_mass = 0;
+  for (double inv : state.particles.inv_mass) total_mass += 1.0 / inv;
+  const auto check_every = std::max<std::uint64_t>(1, std::llround(settings.check_interval / model.time_step));
+  const auto max_steps = static_cast<std::uint64_t>(std::llround(settings.max_time / model.time_step));
+  initialize(still, state);
+  SettleReport r;
+  while (r.steps < max_steps) {
+    step(still, state);
+    ++r.steps;
+    if (r.steps % check_every != 0) continue;
+    r.time = state.time;
+    r.rest_speed = std::sqrt(2 * kinetic_energy(state) / total_mass);
+    r.at_rest = r.rest_speed < settings.rest_speed;
+    if (progress) progress(r);
+    if (r.at_rest) break;
+  }
+  r.time = state.time;
+  state.step = 0;
+  state.time = 0;
+  state.initialized = false;  // the run's own initialize() sets up its forces at t = 0
+  return r;
+}
+
+}  // namespace blendem

@@ -1,0 +1,157 @@
+#include "blendem/io/case_walls.hpp"
+
+#include <filesystem>
+#include <spdlog/spdlog.h>
+
+#include "blendem/geometry/ribbon_mixer.hpp"
+#include "blendem/geometry/stl_reader.hpp"
+#include "blendem/io/sdf_file.hpp"
+#include "blendem/walls/sdf_defaults.hpp"
+#include "blendem/walls/shape_builders.hpp"
+
+namespace fs = std::filesystem;
+
+namespace blendem {
+namespace {
+
+constexpr Range kRestitution{0, 1, true, false};
+
+unsigned add_grid_body(Model& model, const std::string& name, const TriangleMesh& mesh) {
+  Shape s;
+  s.kind = ShapeKind::grid;
+  return add_body(model, name, {s}, mesh.bounds_min(), mesh.bounds_max());
+}
+
+void read_grid_settings(CaseTable& t, const WallContext& ctx, PendingMesh& p) {
+  p.spacing = t.quantity("sdf_spacing", dim::length, default_sdf_spacing(ctx.radius), positive());
+  p.band = t.quantity("sdf_band", dim::length, ctx.radius + 2 * p.spacing, positive());
+  if (p.band < ctx.radius + p.spacing)
+    t.fail("sdf_band", "must reach at least one grid cell beyond the bead radius, or contacts are missed");
+}
+
+bool contains(Vec3 lo, Vec3 hi, Vec3 a, Vec3 b, double tol) {
+  return a.x >= lo.x - tol && a.y >= lo.y - tol && a.z >= lo.z - tol && b.x <= hi.x + tol && b.y <= hi.y + tol &&
+         b.z <= hi.z + tol;
+}
+
+}  // namespace
+
+void read_mesh_body(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending,
+                    std::vector<std::string>& files) {
+  const std::string name = t.text("name", "body" + std::to_string(model.bodies.size()));
+  const std::string file = t.text("mesh", "");
+  if (file.empty()) t.fail("mesh", "must name an STL file");
+  fs::path path = ctx.mesh_dir.empty() ? fs::path(file) : fs::path(ctx.mesh_dir) / fs::path(file).filename();
+  if (path.is_relative() && ctx.mesh_dir.empty()) path = fs::path(ctx.case_dir) / path;
+  const std::string unit = t.text("unit", "mm");
+  std::string error;
+  const auto scale = parse_quantity("1 " + unit, error);
+  if (!scale || scale->dimension != dim::length) t.fail("unit", "not a length unit: \"" + unit + "\"");
+  if (t.has("shape")) t.fail("shape", "a mesh body has no [[body.shape]]; give either mesh or shapes");
+  PendingMesh p;
+  p.mesh = load_wall_mesh(path.string(), scale->value_si, unit);
+  p.side = t.choice("side", "auto", {"auto", "inside", "outside"});
+  p.table = t.path();
+  read_grid_settings(t, ctx, p);
+  p.body = add_grid_body(model, name, p.mesh);
+  p.shape = model.bodies[p.body].first_shape;
+  Body& body = model.bodies[p.body];
+  if (t.has("container")) {
+    p.container_given = true;
+    body.is_container = t.boolean("container", false);
+  }
+  body.restitution = t.number("restitution", body.restitution, kRestitution);
+  body.friction = t.number("friction", body.friction, non_negative());
+  if (auto r = t.subtable("rotation")) {
+    RotationMotion& m = body.motion;
+    m.enabled = true;
+    m.axis_point = r->vector("axis_point", dim::length, {});
+    const Vec3 axis = r->vector("axis", dim::none, {0, 0, 1});
+    if (!(norm(axis) > 0)) r->fail("axis", "must be a non-zero vector");
+    m.axis = (1.0 / norm(axis)) * axis;
+    m.speed = r->quantity("speed", dim::angular_velocity, 0);
+    m.ramp_time = r->quantity("ramp", dim::time, 0, non_negative());
+    m.start_time = r->quantity("start", dim::time, 0, non_negative());
+    r->finish();
+  }
+  files.push_back(fs::absolute(path).string());
+  pending.push_back(std::move(p));
+  t.finish();
+}
+
+void read_mixer(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending) {
+  t.choice("type", "ribbon_mixer", {"ribbon_mixer"});
+  RibbonMixerSpec spec;
+  spec.box_casing = t.choice("casing", "trough", {"trough", "box"}) == "box";
+  for (const MixerParameter& p : ribbon_mixer_parameters())
+    spec.*p.value = t.quantity(p.key, p.dimension, spec.*p.value, positive());
+  RibbonMixer mixer;
+  try {
+    mixer = build_ribbon_mixer(spec);
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    t.fail(what.substr(0, what.find(':')), what.substr(what.find(':') + 2));
+  }
+  PendingMesh casing, blade;
+  read_grid_settings(t, ctx, casing);
+  blade.spacing = casing.spacing;
+  blade.band = casing.band;
+  casing.side = "inside";
+  blade.side = "outside";
+  casing.table = blade.table = t.path();
+  casing.body = add_grid_body(model, "casing", mixer.casing);
+  blade.body = add_grid_body(model, "blade", mixer.blade);
+  casing.shape = model.bodies[casing.body].first_shape;
+  blade.shape = model.bodies[blade.body].first_shape;
+  model.bodies[casing.body].is_container = true;
+  casing.container_given = true;
+  const double e = t.number("wall_restitution", model.bodies[casing.body].restitution, kRestitution);
+  const double mu = t.number("wall_friction", model.bodies[casing.body].friction, non_negative());
+  for (unsigned b : {casing.body, blade.body}) {
+    model.bodies[b].restitution = e;
+    model.bodies[b].friction = mu;
+  }
+  RotationMotion& m = model.bodies[blade.body].motion;
+  m.enabled = true;
+  m.axis_point = mixer.axis_point;
+  m.axis = {0, 0, 1};
+  m.speed = t.quantity("speed", dim::angular_velocity, 0);
+  m.ramp_time = t.quantity("ramp", dim::time, 0, non_negative());
+  m.start_time = t.quantity("start", dim::time, 0, non_negative());
+  casing.mesh = std::move(mixer.casing);
+  blade.mesh = std::move(mixer.blade);
+  pending.push_back(std::move(casing));
+  pending.push_back(std::move(blade));
+  t.finish();
+}
+
+void bake_pending_meshes(std::vector<PendingMesh>& pending, const WallContext& ctx, Model& model) {
+  for (PendingMesh& p : pending) {
+    Body& body = model.bodies[p.body];
+    if (p.side == "auto") {
+      // A casing: its box holds every other body's.
+      bool holds_all = true;
+      for (unsigned b = 0; b < model.bodies.size(); ++b)
+        if (b != p.body)
+          holds_all = holds_all && contains(body.bounds_min, body.bounds_max, model.bodies[b].bounds_min,
+                                            model.bodies[b].bounds_max, 1e-6);
+      p.side = holds_all ? "inside" : "outside";
+      spdlog::info("{}: mesh of body '{}' taken as a {} (side = \"{}\")", p.table, body.name,
+                   p.side == "inside" ? "container" : "solid", p.side);
+    }
+    if (!p.container_given) body.is_container = p.side == "inside";
+    const SdfBakeSettings settings{p.spacing, p.band, p.side == "inside" ? FreeSide::inside : FreeSide::outside};
+    CachedSdf grid;
+    try {
+      grid = load_or_bake_sdf(p.mesh, settings, ctx.cache_dir);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(p.table + ": body '" + body.name + "': " + e.what());
+    }
+    model.shapes[p.shape].grid = model.add_grid(grid.grid);
+    spdlog::info("body '{}': SDF grid {} ({} bricks, {:.1f} MB, spacing {:.4g} mm)", body.name,
+                 grid.from_cache ? "read from the cache" : "baked", grid.grid->stored_bricks(),
+                 grid.grid->bytes() / 1e6, p.spacing * 1e3);
+  }
+}
+
+}  // namespace blendem

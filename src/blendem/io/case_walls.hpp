@@ -1,0 +1,42 @@
+#pragma once
+// The walls of a case that come from meshes: [[body]] tables with `mesh = ...`
+// and the built-in [mixer]. Meshes are read and checked while the case is
+// read; their grids are baked (or read from the cache) once every body is
+// known, because a mesh's free side may be detected from the other bodies.
+#include <string>
+#include <vector>
+
+#include "blendem/geometry/triangle_mesh.hpp"
+#include "blendem/integrate/model.hpp"
+#include "blendem/io/case_table.hpp"
+
+namespace blendem {
+
+struct WallContext {
+  std::string case_dir;   // relative mesh paths start here
+  std::string mesh_dir;   // when set (a resumed run), meshes are read from here by file name
+  std::string cache_dir;  // baked grids; empty: no cache
+  double radius = 0;      // m, the beads' radius: the grid defaults follow it
+};
+
+struct PendingMesh {
+  unsigned body = 0, shape = 0;
+  TriangleMesh mesh;
+  std::string side;       // "auto", "inside" or "outside"
+  bool container_given = false;
+  double spacing = 0, band = 0;
+  std::string table;      // for messages
+};
+
+// A [[body]] with `mesh = "file.stl"`: reads the mesh keys and appends the
+// body (one grid shape). Records the mesh file's resolved path in `files`.
+void read_mesh_body(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending,
+                    std::vector<std::string>& files);
+
+// [mixer] type = "ribbon_mixer": the casing and the turning blade.
+void read_mixer(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending);
+
+// Decides "auto" sides, bakes or loads every grid and points the shapes at them.
+void bake_pending_meshes(std::vector<PendingMesh>& pending, const WallContext& ctx, Model& model);
+
+}  // namespace blendem
