@@ -44,6 +44,11 @@ struct SdfOptions {
 };
 int sdf_command(const SdfOptions& options);
 
+struct PlaceOptions {
+  std::string case_file, snapshot_file;
+};
+int place_command(const PlaceOptions& options);
+
 // Applies --threads (0: OMP_NUM_THREADS or all cores); returns the count used.
 int apply_thread_count(int threads);
 

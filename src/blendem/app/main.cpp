@@ -77,6 +77,14 @@ int main(int argc, char** argv) {
   mixer_cmd->add_option("--out,-o", mixer.out_dir, "output folder")->required();
   mixer_cmd->add_flag("--force", mixer.force, "replace existing files");
 
+  PlaceOptions place;
+  CLI::App* place_cmd = app.add_subcommand(
+      "place",
+      "Place a case's particles without running it (no settling) and print the bed: its height, the fill\n"
+      "fraction of the container's free volume, the solids fraction, the largest overlap and the leaks.");
+  place_cmd->add_option("case", place.case_file, "case file (TOML)")->required();
+  place_cmd->add_option("--snapshot", place.snapshot_file, "also write the placed bed as a snapshot (.bin)");
+
   SdfOptions sdf;
   CLI::App* sdf_cmd = app.add_subcommand(
       "sdf",
@@ -110,5 +118,6 @@ int main(int argc, char** argv) {
   if (*bench_cmd) return bench_command(bench);
   if (*mixer_cmd) return ribbon_mixer_command(mixer);
   if (*sdf_cmd) return sdf_command(sdf);
+  if (*place_cmd) return place_command(place);
   return kExitBadInput;
 }

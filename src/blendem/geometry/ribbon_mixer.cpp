@@ -1,5 +1,6 @@
 #include "blendem/geometry/ribbon_mixer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -112,8 +113,10 @@ RibbonMixer build_ribbon_mixer(const RibbonMixerSpec& s) {
     std::vector<double> rod_angles;
     for (double d = 0; d < turn - 1e-6; d += kPi) rod_angles.push_back(d);
     rod_angles.push_back(turn);
-    // Keep the end rods clear of the end walls (0.5 mm): move them along the ribbon.
-    const double z_lo = rod_r + 5e-4, z_hi = L - rod_r - 5e-4;
+    // The end rods stand off the end walls by at least the ribbons' own gap
+    // (and 0.5 mm): moved along the ribbon where they would come closer.
+    const double gap = std::max(5e-4, lower_start - 0.5 * t);
+    const double z_lo = rod_r + gap, z_hi = L - rod_r - gap;
     for (double dtheta : rod_angles) {
       const double z_end = r.z0 + r.lead * dtheta;
       if (z_end < z_lo) dtheta = (z_lo - r.z0) / r.lead;
