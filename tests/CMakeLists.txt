@@ -4,7 +4,8 @@ file(GLOB_RECURSE BLENDEM_TEST_SOURCES CONFIGURE_DEPENDS *.cpp)
 list(FILTER BLENDEM_TEST_SOURCES EXCLUDE REGEX ".*/cli/.*")
 add_executable(blendem_tests ${BLENDEM_TEST_SOURCES})
 target_include_directories(blendem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(blendem_tests PRIVATE BLENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(blendem_tests PRIVATE BLENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 BLENDEM_TEST_CACHE="${CMAKE_BINARY_DIR}/test-cache")
 target_link_libraries(blendem_tests PRIVATE blendem_lib GTest::gtest_main)
 gtest_discover_tests(blendem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 

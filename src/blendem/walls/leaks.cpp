@@ -6,6 +6,9 @@ namespace blendem {
 
 std::size_t count_leaks(const Model& model, const State& state) {
   const ParticleStore& p = state.particles;
+  // From the clock, so that a state that has not stepped yet can be checked.
+  std::vector<BodyPose> poses;
+  for (const Body& body : model.bodies) poses.push_back(body_pose(body, state.time));
   return deterministic_sum<std::size_t>(p.size(), [&](std::size_t i) -> std::size_t {
     const Vec3 r = p.position[i];
     for (std::size_t b = 0; b < model.bodies.size(); ++b) {
@@ -13,7 +16,7 @@ std::size_t count_leaks(const Model& model, const State& state) {
       if (body.is_container && (r.x < body.bounds_min.x || r.y < body.bounds_min.y || r.z < body.bounds_min.z ||
                                 r.x > body.bounds_max.x || r.y > body.bounds_max.y || r.z > body.bounds_max.z))
         return 1;
-      const BodyPose& pose = state.poses[b];
+      const BodyPose& pose = poses[b];
       const Vec3 r_body =
           body.motion.enabled ? transpose_times(pose.rotation, r - pose.axis_point) + pose.axis_point : r;
       for (unsigned s = body.first_shape; s < body.first_shape + body.shape_count; ++s)
