@@ -16,13 +16,15 @@ SettleReport settle_bed(const Model& model, State& state, const FillSettings& se
   const auto max_steps = static_cast<std::uint64_t>(std::llround(settings.max_time / model.time_step));
   initialize(still, state);
   SettleReport r;
+  int quiet_checks = 0;  // at rest at two checks in a row, not at one lull
   while (r.steps < max_steps) {
     step(still, state);
     ++r.steps;
     if (r.steps % check_every != 0) continue;
     r.time = state.time;
     r.rest_speed = std::sqrt(2 * kinetic_energy(state) / total_mass);
-    r.at_rest = r.rest_speed < settings.rest_speed;
+    quiet_checks = r.rest_speed < settings.rest_speed ? quiet_checks + 1 : 0;
+    r.at_rest = quiet_checks >= 2;
     if (progress) progress(r);
     if (r.at_rest) break;
   }

@@ -10,7 +10,7 @@ namespace blendem {
 
 struct FillSettings {
   bool settle = false;
-  double rest_speed = 5e-3;      // m/s: at rest when the kinetic energy per bead < ½·m·rest_speed²
+  double rest_speed = 5e-3;      // m/s: at rest when the kinetic energy per bead < ½·m·rest_speed² at two checks in a row
   double max_time = 5;           // s of simulated settling before giving up
   double check_interval = 0.01;  // s between the checks of the kinetic energy
 };
