@@ -65,13 +65,20 @@ int main(int argc, char** argv) {
   geometry_cmd->require_subcommand(1);
   RibbonMixerOptions mixer;
   std::string mixer_keys;
-  for (const MixerParameter& p : ribbon_mixer_parameters())
-    mixer_keys += std::string("\n  ") + p.key + ": " + p.help;
+  const RibbonMixerSpec defaults;
+  for (const MixerParameter& p : ribbon_mixer_parameters()) {
+    const double v = defaults.*p.value;
+    char text[48];
+    if (p.dimension == dim::length) std::snprintf(text, sizeof text, "\"%g mm\"", v * 1e3);
+    else if (p.dimension == dim::angle) std::snprintf(text, sizeof text, "\"%g deg\"", v * 180 / 3.14159265358979);
+    else std::snprintf(text, sizeof text, "%g", v);
+    mixer_keys += std::string("\n  ") + p.key + " = " + text + ": " + p.help;
+  }
   CLI::App* mixer_cmd = geometry_cmd->add_subcommand(
       "ribbon-mixer",
       "Write the reference ribbon mixer (SPEC §4) into --out: casing.stl and blade.stl (closed meshes, outward\n"
       "normals, in mm), mixer.json (the parameters, in SI) and mixer.png (front and top views).\n"
-      "Parameters (--set key=value, a unit in the value, e.g. --set pitch=\"100 mm\"):\n  casing: trough or box" +
+      "Parameters (--set key=value, a unit in the value, e.g. --set pitch=\"100 mm\"), with their defaults:\n  casing = trough: or box" +
           mixer_keys);
   mixer_cmd->add_option("--set", mixer.settings, "key=value; may be repeated");
   mixer_cmd->add_option("--out,-o", mixer.out_dir, "output folder")->required();
