@@ -71,6 +71,19 @@ TEST(MixingIndex, MixedAcrossXSegregatedAlongZ) {
   EXPECT_NEAR(mz.lacey, 0.0, 1e-12);
 }
 
+TEST(MixingIndex, UndefinedWithoutKeptCells) {
+  const std::vector<Vec3> bed = lattice_bed(6);
+  std::vector<bool> b(bed.size(), false);
+  EXPECT_TRUE(std::isnan(cell_indices(bed, b, sampling(6)).lacey));  // one type only
+  for (std::size_t i = 0; i < b.size(); ++i) b[i] = i % 2;
+  CellSampling loose = sampling(6);
+  loose.packing = 1.0;
+  loose.keep_fraction = 1.0;  // no cell is that full
+  const CellIndices m = cell_indices(bed, b, loose);
+  EXPECT_EQ(m.cells_kept, 0u);
+  EXPECT_TRUE(std::isnan(m.lacey));
+}
+
 TEST(MixingIndex, UnderFilledCellsAreDiscarded) {
   // 6.5 cells a side: the outer half-filled layer of cells falls below 70% of close packing.
   const std::vector<Vec3> bed = lattice_bed(6.5);

@@ -73,6 +73,7 @@ class Restart : public ::testing::Test {
     };
     set("duration = \"0.01 s\"", "duration = \"0.06 s\"");
     set("checkpoint_interval = \"10 min\"", "checkpoint_interval = \"0.05 s\"");
+    set("interval = \"0.1 s\"", "interval = \"0.005 s\"");  // mixing.csv rows to compare
     std::ofstream(case_file) << text;
     const auto start = std::chrono::steady_clock::now();
     ASSERT_EQ(run("run " + case_file.string() + " -q --out " + (dir / "straight").string()), 0);
@@ -87,6 +88,8 @@ class Restart : public ::testing::Test {
     ASSERT_FALSE(a.empty());
     EXPECT_TRUE(a == b) << "final checkpoints differ";
     EXPECT_EQ(read_all(dir / "straight" / "series.csv"), read_all(out / "series.csv"));
+    EXPECT_EQ(read_all(dir / "straight" / "mixing.csv"), read_all(out / "mixing.csv"));
+    EXPECT_GT(read_all(out / "mixing.csv").size(), 1000u);
     const std::string last = "snapshots/snapshot_000006000.bin";
     EXPECT_EQ(read_all(dir / "straight" / last), read_all(out / last));
   }

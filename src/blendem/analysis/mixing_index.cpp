@@ -16,6 +16,8 @@ CellIndices cell_indices(const std::vector<Vec3>& positions, const std::vector<b
   const long nx = static_cast<long>(std::ceil(extent.x / s.side)), ny = static_cast<long>(std::ceil(extent.y / s.side));
   const long nz = static_cast<long>(std::ceil(extent.z / s.side));
   CellIndices r;
+  // Undefined until there are labels of both types in at least two kept cells.
+  r.lacey = r.lacey_std_error = r.kramer = r.ashton_valentin = r.rsd = NAN;
   r.cells_total = static_cast<std::size_t>(nx * ny * nz);
   std::vector<std::uint32_t> count(r.cells_total, 0), count_b(r.cells_total, 0);
   std::size_t n_all = 0, n_b = 0;

@@ -38,7 +38,8 @@ struct CellIndices {
   double rsd = 0;           // σ / y, relative standard deviation of the cell shares
 };
 
-// Beads outside the box are not counted in any cell (nor in y).
+// Beads outside the box are not counted in any cell (nor in y). The indices
+// are NaN when fewer than two cells are kept or one type is missing.
 CellIndices cell_indices(const std::vector<Vec3>& positions, const std::vector<bool>& is_b, const CellSampling& s);
 
 // The share of unlike pairs among the contacts, divided by its value for

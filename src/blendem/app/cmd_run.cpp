@@ -13,6 +13,7 @@
 #include "blendem/integrate/step.hpp"
 #include "blendem/io/case_error.hpp"
 #include "blendem/io/checkpoint.hpp"
+#include "blendem/io/labels_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -78,6 +79,7 @@ RunSetup start_resumed(const RunOptions& options) {
   s.run_case = load_case(case_copy, load);
   s.case_hash = file_content_hash(case_copy);
   read_checkpoint((fs::path(s.out_dir) / "checkpoint.bin").string(), s.case_hash, s.state);
+  if (s.run_case.analysis.interval > 0) s.labels = read_labels((fs::path(s.out_dir) / "labels.bin").string());
   try {
     resume(s.run_case.model, s.state);
   } catch (const std::invalid_argument& e) {

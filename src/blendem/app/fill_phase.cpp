@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 namespace blendem {
 
-nlohmann::json prepare_bed(const Case& c, State& state, const std::string& out_dir) {
+nlohmann::json prepare_bed(const Case& c, State& state, const std::string& out_dir, BedLabels& out_labels) {
   nlohmann::json j;
   const Model& model = c.model;
   if (c.fill.settle) {
@@ -55,6 +55,7 @@ nlohmann::json prepare_bed(const Case& c, State& state, const std::string& out_d
                state.diagnostics.max_overlap_fraction * 100, leaks, labels.median[0] * 1e3, labels.median[1] * 1e3,
                labels.median[2] * 1e3);
   write_labels((fs::path(out_dir) / "labels.bin").string(), labels);
+  out_labels = labels;
   write_file_atomically((fs::path(out_dir) / "fill.json").string(), [&](std::ostream& o) { o << j.dump(2) << "\n"; });
   return j;
 }

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "blendem/fill/bed.hpp"
 #include "blendem/integrate/state.hpp"
 #include "blendem/io/case_file.hpp"
 
@@ -11,6 +12,6 @@ namespace blendem {
 
 // Writes fill.json and labels.bin into `out_dir` and returns what fill.json
 // holds. Throws StepFault when the bed does not come to rest in time.
-nlohmann::json prepare_bed(const Case& c, State& state, const std::string& out_dir);
+nlohmann::json prepare_bed(const Case& c, State& state, const std::string& out_dir, BedLabels& labels);
 
 }  // namespace blendem

@@ -16,6 +16,7 @@
 #include "blendem/integrate/step.hpp"
 #include "blendem/io/atomic_file.hpp"
 #include "blendem/io/checkpoint.hpp"
+#include "blendem/io/mixing_series.hpp"
 #include "blendem/io/snapshot.hpp"
 #include "blendem/io/time_series.hpp"
 #include "blendem/walls/leaks.hpp"
@@ -87,6 +88,8 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       c.output.snapshot_interval > 0 ? std::max<std::uint64_t>(1, std::llround(c.output.snapshot_interval / dt)) : 0;
   spdlog::info("blendem {} — {} case '{}' at step {}, {} particles, {} threads, output in {}", kVersion,
                s.resumed ? "resuming" : "starting", c.name, state.step, state.particles.size(), s.threads, s.out_dir);
+  const std::uint64_t analysis_every =
+      c.analysis.interval > 0 ? std::max<std::uint64_t>(1, std::llround(c.analysis.interval / dt)) : 0;
   install_stop_handlers();
 
   const auto wall_start = Clock::now();
@@ -96,15 +99,23 @@ int run_loop(RunSetup& s, const RunOptions& options) {
   int code = kExitOk;
   try {
     std::unique_ptr<TimeSeriesWriter> series;
+    std::unique_ptr<MixingSeriesWriter> mixing;
     if (s.resumed) {
       series = std::make_unique<TimeSeriesWriter>((out / "series.csv").string(), state.time, dt);
+      if (analysis_every) {
+        mixing = std::make_unique<MixingSeriesWriter>((out / "mixing.csv").string(), state.time, dt);
+      }
       leaks = count_leaks(model, state);
     } else {
       series = std::make_unique<TimeSeriesWriter>((out / "series.csv").string(), model);
-      s.fill = prepare_bed(c, state, s.out_dir);
+      s.fill = prepare_bed(c, state, s.out_dir, s.labels);
       leaks = count_leaks(model, state);
       series->append(model, state, kinetic_energy(state), leaks);
       write_snapshot((out / "snapshots" / snapshot_name(0)).string(), state);
+      if (analysis_every) {
+        mixing = std::make_unique<MixingSeriesWriter>((out / "mixing.csv").string());
+        mixing->append(state.time, rotations_at(model, state.time), mixing_rows(model, state, s.labels, c.analysis));
+      }
     }
     Progress progress(c.duration, state.particles.size(), c.output.log_interval, options.quiet);
     progress.update(state.time, state.step, leaks);
@@ -132,6 +143,8 @@ int run_loop(RunSetup& s, const RunOptions& options) {
         leaks = count_leaks(model, state);
         series->append(model, state, kinetic_energy(state), leaks);
       }
+      if (mixing && (state.step % analysis_every == 0 || state.step == total_steps))
+        mixing->append(state.time, rotations_at(model, state.time), mixing_rows(model, state, s.labels, c.analysis));
       if ((snapshot_every && state.step % snapshot_every == 0) || state.step == total_steps)
         write_snapshot((out / "snapshots" / snapshot_name(state.step)).string(), state);
       if (std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= c.output.checkpoint_interval) {
@@ -168,7 +181,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
                 "%zu leaks\n",
                 c.name.c_str(), static_cast<unsigned long long>(state.step), state.particles.size(), wall,
                 summary["particle_steps_per_second"].get<double>(), kinetic_energy(state), leaks);
-    std::printf("outputs in %s: summary.json, series.csv, run.log, fill.json, labels.bin, snapshots/, checkpoint.bin\n", s.out_dir.c_str());
+    std::printf("outputs in %s: summary.json, series.csv, mixing.csv, run.log, fill.json, labels.bin, snapshots/, checkpoint.bin\n", s.out_dir.c_str());
   }
   return code;
 }

@@ -1,5 +1,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
+
+#include "blendem/fill/bed.hpp"
 // The loop of `blendem run`: steps, outputs, checkpoints, signals, summary.
 #include <cstdint>
 #include <string>
@@ -18,6 +20,7 @@ struct RunSetup {
   bool resumed = false;
   int threads = 1;
   nlohmann::json fill;          // fill.json: the settled bed's report
+  BedLabels labels;             // labels.bin: the classifications of t = 0
 };
 
 int run_loop(RunSetup& setup, const RunOptions& options);

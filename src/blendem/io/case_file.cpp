@@ -216,6 +216,15 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   pt->finish();
   domain.add(p.region_min, p.region_max);
 
+  if (auto t = root.subtable("analysis")) {
+    AnalysisSettings& a = c.analysis;
+    a.interval = t->quantity("interval", dim::time, a.interval, non_negative());
+    a.ratios = t->numbers("ratios", a.ratios, {1, 1e6, false, false});
+    a.keep_fraction = t->number("keep_fraction", a.keep_fraction, {0, 1, false, false});
+    a.packing = t->number("packing", a.packing, {0, 1, true, false});
+    if (a.interval > 0 && a.interval < dt) t->fail("interval", "must be at least one time step (or 0: off)");
+    t->finish();
+  }
   if (auto t = root.subtable("fill")) {
     FillSettings& f = c.fill;
     f.settle = t->boolean("settle", true);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "blendem/analysis/bed_indices.hpp"
 #include "blendem/fill/placement.hpp"
 #include "blendem/fill/settle.hpp"
 #include "blendem/integrate/model.hpp"
@@ -24,6 +25,7 @@ struct Case {
   ParticleSpec particles;
   OutputSettings output;
   FillSettings fill;
+  AnalysisSettings analysis;
   std::vector<std::string> mesh_files;  // resolved paths of the meshes the case reads
   double duration = 0.1;  // s of simulated time
   double critical_time_step = 0;  // s, Eq. 15 for the smallest particle

@@ -130,6 +130,19 @@ std::optional<Vec3> CaseTable::optional_vector(const std::string& key, Dimension
   return Vec3{c[0], c[1], c[2]};
 }
 
+std::vector<double> CaseTable::numbers(const std::string& key, const std::vector<double>& fallback, Range range) {
+  const toml::node* n = node(key);
+  if (!n) return fallback;
+  const toml::array* a = n->as_array();
+  if (!a || a->empty()) fail(key, "expected a non-empty array of numbers");
+  std::vector<double> out;
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    out.push_back(to_quantity(*a->get(k), key, dim::none));
+    check_range(key, out.back(), range, dim::none);
+  }
+  return out;
+}
+
 Vec3 CaseTable::vector(const std::string& key, Dimension dimension, Vec3 fallback) {
   return optional_vector(key, dimension).value_or(fallback);
 }

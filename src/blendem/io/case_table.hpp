@@ -37,6 +37,8 @@ class CaseTable {
   // A 3-vector of quantities: [x, y, z], each a number or a string with unit.
   Vec3 vector(const std::string& key, Dimension dimension, Vec3 fallback);
   std::optional<Vec3> optional_vector(const std::string& key, Dimension dimension);
+  // An array of plain numbers, each in range.
+  std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback, Range range = {});
   bool has(const std::string& key) const { return table_.contains(key); }
 
   std::optional<CaseTable> subtable(const std::string& key);

@@ -19,11 +19,11 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, const Model& model) 
   out_.precision(10);
 }
 
-TimeSeriesWriter::TimeSeriesWriter(const std::string& path, double resume_time, double time_step) : path_(path) {
+void keep_rows_until(const std::string& path, double resume_time, double time_step) {
   std::vector<std::string> kept;
   {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error(path + ": cannot read the time series to continue it");
+    if (!in) throw std::runtime_error(path + ": cannot read the CSV to continue it");
     std::stringstream buffer;
     buffer << in.rdbuf();
     const std::string text = buffer.str();
@@ -46,6 +46,10 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, double resume_time, 
   write_file_atomically(path, [&](std::ostream& out) {
     for (const std::string& l : kept) out << l << "\n";
   });
+}
+
+TimeSeriesWriter::TimeSeriesWriter(const std::string& path, double resume_time, double time_step) : path_(path) {
+  keep_rows_until(path, resume_time, time_step);
   out_.open(path, std::ios::app);
   if (!out_) throw std::runtime_error(path + ": cannot append to the time series");
   out_.precision(10);

@@ -8,6 +8,10 @@
 
 namespace blendem {
 
+// Keeps the header and the complete rows of a CSV whose first column is the
+// time up to `resume_time` (s): what a resumed run appends after. Throws on failure.
+void keep_rows_until(const std::string& path, double resume_time, double time_step);
+
 class TimeSeriesWriter {
  public:
   // Creates (truncates) `path` and writes the header; or, to continue a

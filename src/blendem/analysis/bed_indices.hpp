@@ -1,0 +1,33 @@
+#pragma once
+// The mixing indices of a running bed, per classification axis (the labels of
+// t = 0) and per sampling-cell ratio, plus their mean over the three axes.
+#include <vector>
+
+#include "blendem/analysis/mixing_index.hpp"
+#include "blendem/fill/bed.hpp"
+#include "blendem/integrate/model.hpp"
+#include "blendem/integrate/state.hpp"
+
+namespace blendem {
+
+struct AnalysisSettings {
+  double interval = 0.1;             // s of simulated time between rows of mixing.csv; 0: off
+  std::vector<double> ratios{247};   // sample-cell to particle volume ratios (SPEC §6)
+  double keep_fraction = 0.7;
+  double packing = 0.74;
+};
+
+struct MixingRow {
+  int axis = 0;  // 0, 1, 2 for x, y, z; 3 for the mean of the three (Lacey only)
+  double ratio = 0, side = 0;
+  CellIndices cells;
+  double unlike_contacts = 0;
+};
+
+std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const BedLabels& labels,
+                                   const AnalysisSettings& settings);
+
+// Blade rotations at time t: the angle of the first turning body over 2π (0 without one).
+double rotations_at(const Model& model, double time);
+
+}  // namespace blendem

@@ -1,0 +1,23 @@
+#pragma once
+// mixing.csv: the mixing indices against time and blade rotations, one row per
+// axis (x, y, z, mean) and cell ratio at every analysis interval (docs/FORMATS.md).
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "blendem/analysis/bed_indices.hpp"
+
+namespace blendem {
+
+class MixingSeriesWriter {
+ public:
+  explicit MixingSeriesWriter(const std::string& path);                            // new run
+  MixingSeriesWriter(const std::string& path, double resume_time, double time_step);  // resumed run
+  void append(double time, double rotations, const std::vector<MixingRow>& rows);
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+};
+
+}  // namespace blendem
