@@ -72,7 +72,7 @@ class Restart : public ::testing::Test {
       text.replace(at, from.size(), to);
     };
     set("duration = \"0.01 s\"", "duration = \"0.06 s\"");
-    set("checkpoint_interval = \"10 min\"", "checkpoint_interval = \"0.05 s\"");
+    set("checkpoint_interval = \"10 min\"", "checkpoint_interval = \"0.01 s\"");
     set("interval = \"0.1 s\"", "interval = \"0.005 s\"");  // mixing.csv rows to compare
     std::ofstream(case_file) << text;
     const auto start = std::chrono::steady_clock::now();
@@ -111,10 +111,11 @@ TEST_F(Restart, ResumeOnOtherThreadCountIsBitwiseIdentical) {
 
 TEST_F(Restart, KilledAtFiveRandomMomentsAndResumedIsBitwiseIdentical) {
   const fs::path out = dir / "killed";
-  // Each attempt runs for 5–15% of the straight run's time before the kill, so
-  // five kills always come before the end, however fast the machine is.
+  // Each attempt runs for 10–20% of the straight run's time before the kill
+  // (start-up, about 80 ms with the shared libraries, included), so five kills
+  // come before the end and after a checkpoint, however fast the machine is.
   std::mt19937 rng(2026);
-  std::uniform_real_distribution<double> share(0.05, 0.15);
+  std::uniform_real_distribution<double> share(0.10, 0.20);
   auto delay_ms = [&](std::mt19937& g) { return static_cast<int>(30 + share(g) * straight_ms); };
   int kills = 0;
   for (int attempt = 0; attempt < 40 && kills < 5; ++attempt) {
