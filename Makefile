@@ -59,7 +59,7 @@ tsan: deps
 # reader, all three at once for FUZZ_SECONDS (default 30 min); the corpora in
 # fuzz/corpus/ grow, and a crash is written to build-fuzz/ as crash-*.
 FUZZ_SECONDS ?= 1800
-FUZZERS := case_parser checkpoint mesh_reader
+FUZZERS := case_parser checkpoint mesh_reader sdf_file
 fuzz: deps
 	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBLENDEM_BENCH=OFF -DBLENDEM_TESTS=OFF \
 	  -DBLENDEM_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14 \
