@@ -39,10 +39,17 @@ BedLabels read_labels(const std::string& path) {
   if (!in || version != kVersion) throw InputError(path + ": labels format version " + std::to_string(version));
   in.read(reinterpret_cast<char*>(&n), sizeof n);
   in.read(reinterpret_cast<char*>(l.median), sizeof l.median);
-  if (!in || n > (1ull << 34)) throw InputError(path + ": truncated labels file");
+  if (!in) throw InputError(path + ": truncated labels file");
+  // The count must match the file's size before anything is allocated for it.
+  const auto body = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::uint64_t>(in.tellg());
+  in.seekg(body);
+  if (size != static_cast<std::uint64_t>(body) + n)
+    throw InputError(path + ": truncated or padded labels file (" + std::to_string(n) + " beads declared)");
   l.bits.resize(n);
   in.read(reinterpret_cast<char*>(l.bits.data()), static_cast<std::streamsize>(n));
-  if (!in || in.peek() != std::char_traits<char>::eof()) throw InputError(path + ": truncated or padded labels file");
+  if (!in) throw InputError(path + ": truncated labels file");
   return l;
 }
 
