@@ -7,12 +7,8 @@ namespace blendem {
 std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const BedLabels& labels,
                                    const AnalysisSettings& settings) {
   const ParticleStore& p = state.particles;
-  Vec3 lo = model.domain_min, hi = model.domain_max;
-  for (const Body& b : model.bodies)
-    if (b.is_container) {
-      lo = b.bounds_min, hi = b.bounds_max;
-      break;
-    }
+  Vec3 lo, hi;
+  container_box(model, lo, hi);
   const double d = model.materials.materials.at(0).diameter;
   // Contacts from the neighbor list, each pair once.
   std::vector<std::pair<std::size_t, std::size_t>> pairs;

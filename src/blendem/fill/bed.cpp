@@ -23,12 +23,8 @@ BedReport bed_report(const Model& model, const State& state, double h) {
     std::nth_element(tops.begin(), tops.begin() + k, tops.end());
     r.bed_height = tops[k];
   }
-  Vec3 lo = model.domain_min, hi = model.domain_max;
-  for (const Body& b : model.bodies)
-    if (b.is_container) {
-      lo = b.bounds_min, hi = b.bounds_max;
-      break;
-    }
+  Vec3 lo, hi;
+  container_box(model, lo, hi);
   const long nx = std::lround((hi.x - lo.x) / h), ny = std::lround((hi.y - lo.y) / h), nz = std::lround((hi.z - lo.z) / h);
   const double cell = (hi.x - lo.x) / nx * (hi.y - lo.y) / ny * (hi.z - lo.z) / nz;
   double free_all = 0, free_below = 0;

@@ -20,4 +20,13 @@ double body_distance_at_rest(const Model& model, unsigned body, Vec3 r_world) {
   return phi;
 }
 
+void container_box(const Model& model, Vec3& lo, Vec3& hi) {
+  lo = model.domain_min, hi = model.domain_max;
+  for (const Body& b : model.bodies)
+    if (b.is_container) {
+      lo = b.bounds_min, hi = b.bounds_max;
+      return;
+    }
+}
+
 }  // namespace blendem

@@ -51,6 +51,10 @@ struct Model {
   void build_contact_laws();
 };
 
+// The box a bed is measured in: the first container body's bounds, or the
+// domain when there is none.
+void container_box(const Model& model, Vec3& lo, Vec3& hi);
+
 // Signed distance of the union of a body's shapes (minimum), world frame, at rest.
 double body_distance_at_rest(const Model& model, unsigned body, Vec3 r_world);
 

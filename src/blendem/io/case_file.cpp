@@ -105,16 +105,7 @@ void read_body(CaseTable& t, Model& model, const Material& material, Bounds& dom
   body.restitution = t.number("restitution", material.wall_restitution, kRestitution);
   body.friction = t.number("friction", material.wall_friction, non_negative());
   body.is_container = t.boolean("container", false);
-  if (auto r = t.subtable("rotation")) {
-    RotationMotion& m = body.motion;
-    m.enabled = true;
-    m.axis_point = r->vector("axis_point", dim::length, {});
-    m.axis = unit_vector(*r, "axis", {0, 0, 1});
-    m.speed = r->quantity("speed", dim::angular_velocity, 0);
-    m.ramp_time = r->quantity("ramp", dim::time, 0, non_negative());
-    m.start_time = r->quantity("start", dim::time, 0, non_negative());
-    r->finish();
-  }
+  if (auto r = t.subtable("rotation")) read_rotation(*r, body.motion);
   domain.add(bounds.lo, bounds.hi);
   t.finish();
 }

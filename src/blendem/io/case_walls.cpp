@@ -36,6 +36,18 @@ bool contains(Vec3 lo, Vec3 hi, Vec3 a, Vec3 b, double tol) {
 
 }  // namespace
 
+void read_rotation(CaseTable& r, RotationMotion& m) {
+  m.enabled = true;
+  m.axis_point = r.vector("axis_point", dim::length, {});
+  const Vec3 axis = r.vector("axis", dim::none, {0, 0, 1});
+  if (!(norm(axis) > 0)) r.fail("axis", "must be a non-zero vector");
+  m.axis = (1.0 / norm(axis)) * axis;
+  m.speed = r.quantity("speed", dim::angular_velocity, 0);
+  m.ramp_time = r.quantity("ramp", dim::time, 0, non_negative());
+  m.start_time = r.quantity("start", dim::time, 0, non_negative());
+  r.finish();
+}
+
 void read_mesh_body(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending,
                     std::vector<std::string>& files) {
   const std::string name = t.text("name", "body" + std::to_string(model.bodies.size()));
@@ -62,18 +74,7 @@ void read_mesh_body(CaseTable& t, const WallContext& ctx, Model& model, std::vec
   }
   body.restitution = t.number("restitution", body.restitution, kRestitution);
   body.friction = t.number("friction", body.friction, non_negative());
-  if (auto r = t.subtable("rotation")) {
-    RotationMotion& m = body.motion;
-    m.enabled = true;
-    m.axis_point = r->vector("axis_point", dim::length, {});
-    const Vec3 axis = r->vector("axis", dim::none, {0, 0, 1});
-    if (!(norm(axis) > 0)) r->fail("axis", "must be a non-zero vector");
-    m.axis = (1.0 / norm(axis)) * axis;
-    m.speed = r->quantity("speed", dim::angular_velocity, 0);
-    m.ramp_time = r->quantity("ramp", dim::time, 0, non_negative());
-    m.start_time = r->quantity("start", dim::time, 0, non_negative());
-    r->finish();
-  }
+  if (auto r = t.subtable("rotation")) read_rotation(*r, body.motion);
   files.push_back(fs::absolute(path).string());
   pending.push_back(std::move(p));
   t.finish();

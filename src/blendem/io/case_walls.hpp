@@ -28,6 +28,9 @@ struct PendingMesh {
   std::string table;      // for messages
 };
 
+// [body.rotation] of any body: axis_point, axis, speed, ramp, start.
+void read_rotation(CaseTable& r, RotationMotion& motion);
+
 // A [[body]] with `mesh = "file.stl"`: reads the mesh keys and appends the
 // body (one grid shape). Records the mesh file's resolved path in `files`.
 void read_mesh_body(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending,

@@ -31,6 +31,13 @@ void put(std::ostream& out, const T& v) {
   out.write(reinterpret_cast<const char*>(&v), sizeof v);
 }
 
+// FNV-1a of the header and both arrays, as laid out in the file.
+std::uint64_t payload_hash(const Header& h, const SdfGrid& g) {
+  std::uint64_t hash = content_hash(&h, sizeof h);
+  hash = content_hash(g.brick_index.data(), g.brick_index.size() * sizeof(std::int32_t), hash);
+  return content_hash(g.values.data(), g.values.size() * sizeof(float), hash);
+}
+
 }  // namespace
 
 void write_sdf(const std::string& path, const SdfGrid& g, std::uint64_t key) {
@@ -41,9 +48,7 @@ void write_sdf(const std::string& path, const SdfGrid& g, std::uint64_t key) {
   for (int a = 0; a < 3; ++a) h.bricks[a] = g.bricks[a];
   h.free_value = g.free_value, h.material_value = g.material_value, h.beyond_value = g.beyond_value;
   h.index_count = g.brick_index.size(), h.value_count = g.values.size();
-  std::uint64_t hash = content_hash(&h, sizeof h);
-  hash = content_hash(g.brick_index.data(), g.brick_index.size() * sizeof(std::int32_t), hash);
-  hash = content_hash(g.values.data(), g.values.size() * sizeof(float), hash);
+  const std::uint64_t hash = payload_hash(h, g);
   write_file_atomically(
       path,
       [&](std::ostream& out) {
@@ -94,10 +99,7 @@ SdfGrid read_sdf(const std::string& path, std::uint64_t* key) {
   in.read(reinterpret_cast<char*>(g.values.data()), static_cast<std::streamsize>(h.value_count * 4));
   in.read(reinterpret_cast<char*>(&stored_hash), sizeof stored_hash);
   if (!in) throw InputError(path + ": truncated SDF file");
-  std::uint64_t hash = content_hash(&h, sizeof h);
-  hash = content_hash(g.brick_index.data(), g.brick_index.size() * sizeof(std::int32_t), hash);
-  hash = content_hash(g.values.data(), g.values.size() * sizeof(float), hash);
-  if (hash != stored_hash) throw InputError(path + ": SDF file checksum mismatch (corrupt)");
+  if (payload_hash(h, g) != stored_hash) throw InputError(path + ": SDF file checksum mismatch (corrupt)");
   const auto bricks = static_cast<std::int64_t>(h.value_count / kBrickValues);
   for (std::int32_t b : g.brick_index)
     if (b >= bricks || (b < 0 && b != kFreeTile && b != kMaterialTile)) throw InputError(path + ": corrupt brick index");
