@@ -28,8 +28,13 @@ add_compile_options(-Wall -Wextra -Wno-unknown-pragmas)
 # sqrt without errno lets the compiler inline it; nothing in blendem reads errno
 # after a math call.
 add_compile_options(-fno-math-errno)
+# No fused multiply-add contraction: the SIMD clones of the pair kernel
+# (integrate/pair_batch.cpp) round as its scalar form does, so results do not
+# depend on the CPU the binary runs on.
+add_compile_options(-ffp-contract=off)
 if(BLENDEM_NATIVE)
   add_compile_options(-march=native)
+  add_compile_definitions(BLENDEM_NATIVE_BUILD)
 endif()
 
 file(GLOB_RECURSE BLENDEM_LIB_SOURCES CONFIGURE_DEPENDS src/blendem/*.cpp)

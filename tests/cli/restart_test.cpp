@@ -111,21 +111,33 @@ TEST_F(Restart, ResumeOnOtherThreadCountIsBitwiseIdentical) {
 
 TEST_F(Restart, KilledAtFiveRandomMomentsAndResumedIsBitwiseIdentical) {
   const fs::path out = dir / "killed";
-  // Each attempt runs for 10–20% of the straight run's time before the kill
-  // (start-up, about 80 ms with the shared libraries, included), so five kills
-  // come before the end and after a checkpoint, however fast the machine is.
+  const fs::path checkpoint = out / "checkpoint.bin";
+  // Each attempt is killed at a random moment after it wrote its first
+  // checkpoint, before its second would be due (the run writes six, one every
+  // sixth of it; the kill comes within 12% of the run): every attempt moves one
+  // checkpoint on, so five kills come before the end however fast the machine.
   std::mt19937 rng(2026);
-  std::uniform_real_distribution<double> share(0.10, 0.20);
-  auto delay_ms = [&](std::mt19937& g) { return static_cast<int>(30 + share(g) * straight_ms); };
+  std::uniform_real_distribution<double> share(0.0, 0.12);
+  auto written_at = [&] {
+    std::error_code ec;
+    const auto t = fs::last_write_time(checkpoint, ec);
+    return ec ? fs::file_time_type::min() : t;
+  };
   int kills = 0;
   for (int attempt = 0; attempt < 40 && kills < 5; ++attempt) {
-    const pid_t pid = fs::exists(out / "checkpoint.bin")
-                          ? spawn({"run", "-q", "--resume", out.string()})
-                          : spawn({"run", "-q", "--force", "--out", out.string(), case_file.string()});
+    const auto before = written_at();
+    const pid_t pid = fs::exists(checkpoint) ? spawn({"run", "-q", "--resume", out.string()})
+                                             : spawn({"run", "-q", "--force", "--out", out.string(), case_file.string()});
     ASSERT_GE(pid, 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     int status = 0;
-    if (::waitpid(pid, &status, WNOHANG) == pid) {
+    bool exited = false;
+    while (written_at() == before && !(exited = ::waitpid(pid, &status, WNOHANG) == pid))
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    if (!exited) {
+      std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int>(1000 * share(rng) * straight_ms)));
+      exited = ::waitpid(pid, &status, WNOHANG) == pid;
+    }
+    if (exited) {
       ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "run failed on its own";
       break;  // it finished before we could kill it
     }

@@ -6,6 +6,7 @@
 
 #include "blendem/core/reduce.hpp"
 #include "blendem/integrate/force_kernels.hpp"
+#include "blendem/integrate/pair_batch.hpp"
 #include "blendem/neighbor/rebuild_policy.hpp"
 
 namespace blendem {
@@ -47,33 +48,92 @@ void update_poses(const Model& model, State& state) {
   for (std::size_t b = 0; b < model.bodies.size(); ++b) state.poses[b] = body_pose(model.bodies[b], state.time);
 }
 
+void note_pair_terms(BlockDiagnostics& diag, std::uint32_t i, std::uint32_t contacts, double fraction,
+                     std::uint32_t partner) {
+  diag.pair_entries_in_contact += contacts;
+  if (fraction > diag.max_overlap_fraction) {
+    diag.max_overlap_fraction = fraction;
+    diag.max_overlap_particle = i;
+    diag.max_overlap_partner = partner;
+    diag.max_overlap_with_wall = false;
+  }
+}
+
+// Rows [i, end) of one block in batches of whole rows (pair_batch.hpp); a row
+// longer than a batch goes through the scalar kernel, with the same result.
+void pair_forces_of_block(const PairBatchIn& in, const std::uint32_t* offsets, std::size_t i, std::size_t end,
+                          BlockDiagnostics& diag) {
+  alignas(64) std::uint32_t owner[kPairBatch];
+  alignas(64) PairBatchOut out;
+  const ParticleView& p = in.particles;
+  while (i < end) {
+    const std::uint32_t first = offsets[i];
+    std::size_t stop = i;
+    while (stop < end && offsets[stop + 1] - first <= kPairBatch) ++stop;
+    if (stop == i) {
+      const PairTerms t = pair_forces_of(static_cast<std::uint32_t>(i), p, offsets, in.neighbors, in.tangential,
+                                         in.laws, in.type_count, in.particle_damping_mass, in.nominal_masses, in.dt);
+      p.force[i] = t.force;
+      p.torque[i] = t.torque;
+      note_pair_terms(diag, static_cast<std::uint32_t>(i), t.contacts, t.max_overlap_fraction, t.max_overlap_partner);
+      ++i;
+      continue;
+    }
+    for (std::size_t r = i; r < stop; ++r)
+      for (std::uint32_t k = offsets[r]; k < offsets[r + 1]; ++k) owner[k - first] = static_cast<std::uint32_t>(r);
+    evaluate_pair_batch(in, first, offsets[stop] - first, owner, out);
+    for (std::size_t r = i; r < stop; ++r) {
+      Vec3 force, torque;
+      std::uint32_t contacts = 0, partner = 0;
+      double deepest = 0;
+      for (std::uint32_t k = offsets[r]; k < offsets[r + 1]; ++k) {
+        const std::uint32_t e = k - first;
+        force += Vec3{out.fx[e], out.fy[e], out.fz[e]};
+        torque += Vec3{out.tx[e], out.ty[e], out.tz[e]};
+        contacts += out.fraction[e] >= 0;
+        const bool deeper = out.fraction[e] > deepest;  // selects, not a branch: deeper is unpredictable
+        deepest = deeper ? out.fraction[e] : deepest;
+        partner = deeper ? in.neighbors[k] : partner;
+      }
+      p.force[r] = force;
+      p.torque[r] = torque;
+      note_pair_terms(diag, static_cast<std::uint32_t>(r), contacts, deepest, partner);
+    }
+    i = stop;
+  }
+}
+
 void pair_forces(const Model& model, State& state) {
   ParticleStore& p = state.particles;
-  const ParticleView view = view_of(p);
-  const std::size_t n = p.size();
-  const bool particle_mass = model.materials.damping_mass == DampingMass::particle;
-  const unsigned types = static_cast<unsigned>(model.materials.count());
-  const ContactLaw* laws = model.materials.pair_law.data();
   NeighborList& list = state.neighbors;
-  const double dt = model.time_step;
+  PairBatchIn in;
+  in.particles = view_of(p);
+  in.neighbors = list.neighbors.data();
+  in.tangential = list.tangential.data();
+  in.laws = model.materials.pair_law.data();
+  in.type_count = static_cast<unsigned>(model.materials.count());
+  in.particle_damping_mass = model.materials.damping_mass == DampingMass::particle;
+  in.nominal_masses = state.nominal_masses;
+  in.clamp_normal = model.materials.clamp_normal;
+  in.dt = model.time_step;
+  const bool batched = load_batch_laws(in);
+  const std::size_t n = p.size();
 #pragma omp parallel for schedule(dynamic, 4)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     BlockDiagnostics& diag = state.block_diagnostics[b];
     diag = BlockDiagnostics{};
     const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
+    if (batched) {
+      pair_forces_of_block(in, list.offsets.data(), b * kReduceBlock, end, diag);
+      continue;
+    }
     for (std::size_t i = b * kReduceBlock; i < end; ++i) {
-      const PairTerms t = pair_forces_of(static_cast<std::uint32_t>(i), view, list.offsets.data(),
-                                         list.neighbors.data(), list.tangential.data(), laws, types,
-                                         particle_mass, state.nominal_masses, dt);
+      const PairTerms t = pair_forces_of(static_cast<std::uint32_t>(i), in.particles, list.offsets.data(),
+                                         in.neighbors, in.tangential, in.laws, in.type_count,
+                                         in.particle_damping_mass, in.nominal_masses, in.dt);
       p.force[i] = t.force;
       p.torque[i] = t.torque;
-      diag.pair_entries_in_contact += t.contacts;
-      if (t.max_overlap_fraction > diag.max_overlap_fraction) {
-        diag.max_overlap_fraction = t.max_overlap_fraction;
-        diag.max_overlap_particle = static_cast<std::uint32_t>(i);
-        diag.max_overlap_partner = t.max_overlap_partner;
-        diag.max_overlap_with_wall = false;
-      }
+      note_pair_terms(diag, static_cast<std::uint32_t>(i), t.contacts, t.max_overlap_fraction, t.max_overlap_partner);
     }
   }
 }

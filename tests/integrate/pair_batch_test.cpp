@@ -1,0 +1,164 @@
+// The batched (SIMD) pair kernel against the scalar one, bit for bit: random
+// beads packed tight enough that most listed pairs touch, random velocities,
+// spins and springs (some long enough to slide), every switch of the law.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "blendem/integrate/pair_batch.hpp"
+#include "blendem/particles/material.hpp"
+
+namespace blendem {
+namespace {
+
+struct Setup {
+  ParticleStore particles;
+  MaterialTable materials;
+  std::vector<std::uint32_t> offsets{0}, neighbors;
+  std::vector<Vec3> springs;
+};
+
+Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool clamp, unsigned seed) {
+  Setup s;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (unsigned t = 0; t < types; ++t) {
+    Material m;
+    m.diameter = 1.5e-3 * (1 + 0.3 * t);
+    m.stiffness = 1000 * (1 + t);
+    m.restitution = 0.9 - 0.2 * t;
+    m.friction = 0.3 + 0.1 * t;
+    s.materials.materials.push_back(m);
+  }
+  s.materials.damping_mass = mass;
+  s.materials.clamp_normal = clamp;
+  s.materials.build_pair_laws();
+
+  const std::size_t n = 400;
+  ParticleStore& p = s.particles;
+  p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.id[i] = static_cast<std::uint32_t>(i);
+    p.type[i] = static_cast<std::uint16_t>(i % types);
+    const Material& m = s.materials.materials[p.type[i]];
+    const double scale = polydisperse ? 1 + 0.2 * u(rng) : 1.0;
+    p.radius[i] = 0.5 * m.diameter * scale;
+    p.inv_mass[i] = 1 / (m.mass() * scale * scale * scale);
+    p.inv_inertia[i] = 1 / (m.inertia() * scale * scale * scale * scale * scale);
+    p.position[i] = {0.006 * u(rng), 0.006 * u(rng), 0.006 * u(rng)};  // dense: most listed pairs overlap
+    p.velocity[i] = {0.2 * u(rng), 0.2 * u(rng), 0.2 * u(rng)};
+    p.angular_velocity[i] = {300 * u(rng), 300 * u(rng), 300 * u(rng)};
+  }
+  // Every pair closer than the sum of radii plus a skin, listed from both sides.
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const double reach = p.radius[i] + p.radius[j] + 0.3e-3;
+      if (norm2(p.position[i] - p.position[j]) >= reach * reach) continue;
+      s.neighbors.push_back(static_cast<std::uint32_t>(j));
+      // A third with no spring, a third short, a third so long (k·s ≈ 1 N against
+      // μ·F_N below 0.3 N) that the contact slides.
+      const unsigned kind = rng() % 3;
+      const double len = kind == 0 ? 0.0 : kind == 1 ? 2e-5 * std::abs(u(rng)) : 1e-3;
+      s.springs.push_back({len * u(rng), len * u(rng), len * u(rng)});
+    }
+    s.offsets.push_back(static_cast<std::uint32_t>(s.neighbors.size()));
+  }
+  return s;
+}
+
+ParticleView view_of(ParticleStore& p) {
+  return {p.type.data(), p.radius.data(), p.inv_mass.data(), p.position.data(), p.velocity.data(),
+          p.angular_velocity.data(), p.force.data(), p.torque.data(), p.wall_slots.data()};
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(Vec3 a, Vec3 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z); }
+
+void expect_batch_matches_scalar(unsigned types, bool polydisperse, DampingMass mass, bool clamp, bool nominal) {
+  Setup s = random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp);
+  const std::size_t n = s.particles.size();
+  std::vector<Vec3> scalar_springs = s.springs, batch_springs = s.springs;
+
+  PairBatchIn in;
+  in.particles = view_of(s.particles);
+  in.neighbors = s.neighbors.data();
+  in.laws = s.materials.pair_law.data();
+  in.type_count = types;
+  in.particle_damping_mass = mass == DampingMass::particle;
+  in.nominal_masses = nominal;
+  in.clamp_normal = clamp;
+  in.dt = 1e-5;
+  ASSERT_TRUE(load_batch_laws(in));
+
+  // The scalar kernel, row by row.
+  std::vector<PairTerms> expected(n);
+  for (std::size_t i = 0; i < n; ++i)
+    expected[i] = pair_forces_of(static_cast<std::uint32_t>(i), in.particles, s.offsets.data(), s.neighbors.data(),
+                                 scalar_springs.data(), in.laws, types, in.particle_damping_mass, nominal, in.dt);
+
+  // The batch, over rows that fit, summed in list order.
+  in.tangential = batch_springs.data();
+  static PairBatchOut out;
+  std::vector<std::uint32_t> owner(kPairBatch);
+  std::size_t contacts = 0, apart = 0;
+  for (std::size_t i = 0; i < n;) {
+    const std::uint32_t first = s.offsets[i];
+    std::size_t stop = i;
+    while (stop < n && s.offsets[stop + 1] - first <= kPairBatch) ++stop;
+    ASSERT_GT(stop, i) << "a row longer than a batch";
+    for (std::size_t r = i; r < stop; ++r)
+      for (std::uint32_t k = s.offsets[r]; k < s.offsets[r + 1]; ++k) owner[k - first] = static_cast<std::uint32_t>(r);
+    evaluate_pair_batch(in, first, s.offsets[stop] - first, owner.data(), out);
+    for (std::size_t r = i; r < stop; ++r) {
+      Vec3 force, torque;
+      std::uint32_t touching = 0;
+      for (std::uint32_t k = s.offsets[r]; k < s.offsets[r + 1]; ++k) {
+        const std::uint32_t e = k - first;
+        force += Vec3{out.fx[e], out.fy[e], out.fz[e]};
+        torque += Vec3{out.tx[e], out.ty[e], out.tz[e]};
+        touching += out.fraction[e] >= 0;
+      }
+      EXPECT_TRUE(same_bits(force, expected[r].force)) << "row " << r;
+      EXPECT_TRUE(same_bits(torque, expected[r].torque)) << "row " << r;
+      EXPECT_EQ(touching, expected[r].contacts) << "row " << r;
+      contacts += touching;
+    }
+    i = stop;
+  }
+  for (std::size_t k = 0; k < s.springs.size(); ++k) {
+    EXPECT_TRUE(same_bits(batch_springs[k], scalar_springs[k])) << "entry " << k;
+    apart += norm2(scalar_springs[k]) == 0;
+  }
+  // Both sides of the contact test are exercised.
+  EXPECT_GT(contacts, s.neighbors.size() / 2);
+  EXPECT_GT(apart, 0u);
+}
+
+TEST(PairBatch, OneMaterialNominalMassesBitwiseAsScalar) {
+  expect_batch_matches_scalar(1, false, DampingMass::effective, true, true);
+}
+TEST(PairBatch, PolydisperseEffectiveMassBitwiseAsScalar) {
+  expect_batch_matches_scalar(1, true, DampingMass::effective, true, false);
+}
+TEST(PairBatch, PolydisperseParticleMassBitwiseAsScalar) {
+  expect_batch_matches_scalar(1, true, DampingMass::particle, true, false);
+}
+TEST(PairBatch, NoClampBitwiseAsScalar) { expect_batch_matches_scalar(1, false, DampingMass::effective, false, true); }
+TEST(PairBatch, TwoMaterialsBitwiseAsScalar) {
+  expect_batch_matches_scalar(2, false, DampingMass::effective, true, true);
+  expect_batch_matches_scalar(2, true, DampingMass::particle, true, false);
+}
+TEST(PairBatch, MoreMaterialsThanTheBatchTakesFallsBack) {
+  PairBatchIn in;
+  MaterialTable table;
+  table.materials.resize(5);
+  table.build_pair_laws();
+  in.laws = table.pair_law.data();
+  in.type_count = 5;
+  EXPECT_FALSE(load_batch_laws(in));
+}
+
+}  // namespace
+}  // namespace blendem
