@@ -86,6 +86,10 @@ struct State {
   // stored bricks and the constant free tiles).
   std::vector<float> wall_clearance;
   std::vector<double> cull_angle, cull_slack;
+  // 1 where the bead was culled from the body in the last force evaluation
+  // [i * body count + k]: its wall slots were freed then and nothing has
+  // touched them since, so they are not read again. Zeroed by each measure.
+  std::vector<std::uint8_t> culled_last;
 
   // Scratch, sized once; kernels write their block partials here.
   std::vector<BlockDiagnostics> block_diagnostics;

@@ -28,18 +28,21 @@ ParticleView view_of(ParticleStore& p) {
 
 std::ptrdiff_t blocks_of(std::size_t n) { return static_cast<std::ptrdiff_t>(reduce_block_count(n)); }
 
-// v += (dt/2)·a and ω += (dt/2)·α; with `drift`, then x += dt·v.
-void kick(const Model& model, State& state, bool drift) {
+// The opening half kick and the drift: v += (dt/2)·a, ω += (dt/2)·α, x += dt·v.
+void kick_and_drift(const Model& model, State& state) {
   ParticleStore& p = state.particles;
   const double half = 0.5 * model.time_step;
   const double dt = model.time_step;
   const Vec3 g = model.gravity;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  const std::size_t n = p.size();
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    p.velocity[i] += half * (p.inv_mass[i] * p.force[i] + g);
-    p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
-    if (drift) p.position[i] += dt * p.velocity[i];
+  for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
+    const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
+    for (std::size_t i = b * kReduceBlock; i < end; ++i) {
+      p.velocity[i] += half * (p.inv_mass[i] * p.force[i] + g);
+      p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
+      p.position[i] += dt * p.velocity[i];
+    }
   }
 }
 
@@ -118,7 +121,7 @@ void pair_forces(const Model& model, State& state) {
   in.dt = model.time_step;
   const bool batched = load_batch_laws(in);
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     BlockDiagnostics& diag = state.block_diagnostics[b];
     diag = BlockDiagnostics{};
@@ -150,6 +153,7 @@ void measure_wall_clearance(const Model& model, State& state) {
   const ParticleStore& p = state.particles;
   const std::size_t n = p.size(), bodies = model.bodies.size();
   state.wall_clearance.resize(n * bodies);
+  state.culled_last.assign(n * bodies, 0);
   state.cull_angle.resize(bodies);
   for (std::size_t k = 0; k < bodies; ++k) state.cull_angle[k] = model.bodies[k].motion.angle_at(state.time);
   const std::vector<Vec3>& built = state.neighbors.built_at.size() == n ? state.neighbors.built_at : p.position;
@@ -197,7 +201,7 @@ void wall_forces(const Model& model, State& state) {
     turned[k] = std::fabs(model.bodies[k].motion.angle_at(state.time) - state.cull_angle[k]);
     margin[k] = kFieldLipschitz * 0.5 * model.neighbor.skin + state.cull_slack[k] + 1e-9;
   }
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     BlockDiagnostics& diag = state.block_diagnostics[b];
     BodyLoad* loads = state.block_loads.data() + b * bodies;
@@ -215,11 +219,14 @@ void wall_forces(const Model& model, State& state) {
         }
         if (cull && state.wall_clearance[i * bodies + k] > needed) {
           // Out of reach: exactly what sampling would find (no contact, no history).
-          for (unsigned s = body.first_shape; s < body.first_shape + body.shape_count; ++s)
+          std::uint8_t& was_culled = state.culled_last[i * bodies + k];
+          for (unsigned s = body.first_shape; !was_culled && s < body.first_shape + body.shape_count; ++s)
             release_wall_slot(p.wall_slots.data() + i * kWallSlots, static_cast<std::int32_t>(s));
+          was_culled = 1;
           ++diag.culled_wall_tests;
           continue;
         }
+        if (cull) state.culled_last[i * bodies + k] = 0;
         wall_forces_of(static_cast<std::uint32_t>(i), view, model.shapes.data(), model.grids.data(), body.first_shape,
                        body.shape_count, state.poses[k], body.motion.enabled, model.wall(k, p.type[i]),
                        state.nominal_masses, dt, t, loads[k]);
@@ -233,6 +240,38 @@ void wall_forces(const Model& model, State& state) {
         diag.max_overlap_particle = static_cast<std::uint32_t>(i);
         diag.max_overlap_partner = t.max_overlap_shape;
         diag.max_overlap_with_wall = true;
+      }
+    }
+  }
+}
+
+// The closing half kick with the scan for NaN and the fastest particle in the
+// same pass over the particles, block by block.
+void kick_and_scan(const Model& model, State& state) {
+  ParticleStore& p = state.particles;
+  const double half = 0.5 * model.time_step;
+  const Vec3 g = model.gravity;
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
+    BlockDiagnostics& diag = state.block_diagnostics[b];
+    diag.max_speed2 = 0;
+    diag.found_nan = false;
+    const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
+    for (std::size_t i = b * kReduceBlock; i < end; ++i) {
+      const Vec3 v = p.velocity[i] + half * (p.inv_mass[i] * p.force[i] + g);
+      const Vec3 w = p.angular_velocity[i] + (half * p.inv_inertia[i]) * p.torque[i];
+      p.velocity[i] = v;
+      p.angular_velocity[i] = w;
+      const double v2 = norm2(v);
+      const double sum = v2 + norm2(p.position[i]) + norm2(w);
+      if (!std::isfinite(sum) && !diag.found_nan) {
+        diag.found_nan = true;
+        diag.nan_particle = static_cast<std::uint32_t>(i);
+      }
+      if (v2 > diag.max_speed2) {
+        diag.max_speed2 = v2;
+        diag.fastest_particle = static_cast<std::uint32_t>(i);
       }
     }
   }
@@ -399,7 +438,7 @@ void step(const Model& model, State& state) {
   if (!state.initialized) initialize(model, state);
   {
     PhaseTimer t{state.timers, kPhaseIntegrate};
-    kick(model, state, true);
+    kick_and_drift(model, state);
   }
   ++state.step;
   state.time = static_cast<double>(state.step) * model.time_step;
@@ -413,11 +452,10 @@ void step(const Model& model, State& state) {
   compute_forces(model, state);
   {
     PhaseTimer t{state.timers, kPhaseIntegrate};
-    kick(model, state, false);
+    kick_and_scan(model, state);
   }
   {
     PhaseTimer t{state.timers, kPhaseChecks};
-    scan_velocities(state);
     gather_diagnostics(model, state);
     check_guards(model, state);
   }
