@@ -126,8 +126,9 @@ TEST_F(Restart, KilledAtFiveRandomMomentsAndResumedIsBitwiseIdentical) {
   int kills = 0;
   for (int attempt = 0; attempt < 40 && kills < 5; ++attempt) {
     const auto before = written_at();
-    const pid_t pid = fs::exists(checkpoint) ? spawn({"run", "-q", "--resume", out.string()})
-                                             : spawn({"run", "-q", "--force", "--out", out.string(), case_file.string()});
+    const pid_t pid = fs::exists(checkpoint)
+                          ? spawn({"run", "-q", "--resume", out.string()})
+                          : spawn({"run", "-q", "--force", "--out", out.string(), case_file.string()});
     ASSERT_GE(pid, 0);
     int status = 0;
     bool exited = false;

@@ -1,12 +1,13 @@
 // The batched (SIMD) pair kernel against the scalar one, bit for bit: random
 // beads packed tight enough that most listed pairs touch, random velocities,
 // spins and springs (some long enough to slide), every switch of the law.
+#include "blendem/integrate/pair_batch.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <random>
 
-#include "blendem/integrate/pair_batch.hpp"
 #include "blendem/particles/material.hpp"
 
 namespace blendem {
@@ -69,8 +70,9 @@ Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool cla
 }
 
 ParticleView view_of(ParticleStore& p) {
-  return {p.type.data(), p.radius.data(), p.inv_mass.data(), p.position.data(), p.velocity.data(),
-          p.angular_velocity.data(), p.force.data(), p.torque.data(), p.wall_slots.data()};
+  return {p.type.data(),     p.radius.data(),   p.inv_mass.data(),
+          p.position.data(), p.velocity.data(), p.angular_velocity.data(),
+          p.force.data(),    p.torque.data(),   p.wall_slots.data()};
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }

@@ -93,17 +93,20 @@ int bench_command(const BenchOptions& options) {
 
   const double n = static_cast<double>(state.particles.size());
   const double rate = n * options.steps / wall;
-  const double bytes = static_cast<double>(state.particles.bytes() + state.neighbors.bytes() + state.grid.bytes());
+  // The list counts twice: a rebuild holds the old list (springs to carry
+  // over) and the new one, and keeps both (State::previous_neighbors).
+  const std::size_t list_bytes = std::max(state.neighbors.bytes(), state.previous_neighbors.bytes());
+  const double bytes = static_cast<double>(state.particles.bytes() + 2 * list_bytes + state.grid.bytes());
   double wall_bytes = 0;  // the SDF grids, shared by any number of beads
   for (const auto& g : model.grid_store) wall_bytes += static_cast<double>(g->bytes());
   const double coordination = 2.0 * state.diagnostics.contacts / n;  // particle–particle
   const double wall_contacts = state.diagnostics.wall_contacts / n;
   if (options.from_run.empty() && mixer)
-    std::printf("blendem %s bench: %zu beads in the reference ribbon mixer at 60 rpm, %d steps, %d threads\n",
-                kVersion, state.particles.size(), options.steps, threads);
+    std::printf("blendem %s bench: %zu beads in the reference ribbon mixer at 60 rpm, %d steps, %d threads\n", kVersion,
+                state.particles.size(), options.steps, threads);
   else if (options.from_run.empty())
-    std::printf("blendem %s bench: %zu beads (box %.1f mm), %d steps, %d threads\n", kVersion,
-                state.particles.size(), bed.box_side * 1e3, options.steps, threads);
+    std::printf("blendem %s bench: %zu beads (box %.1f mm), %d steps, %d threads\n", kVersion, state.particles.size(),
+                bed.box_side * 1e3, options.steps, threads);
   else
     std::printf("blendem %s bench: %zu beads from %s, %d steps, %d threads\n", kVersion, state.particles.size(),
                 options.from_run.c_str(), options.steps, threads);
@@ -115,9 +118,12 @@ int bench_command(const BenchOptions& options) {
   std::printf("  contacts per particle %.2f particle-particle + %.3f wall (neighbor entries %.2f)\n", coordination,
               wall_contacts, state.neighbors.entry_count() / n);
   std::printf("  list rebuilds         %llu\n", static_cast<unsigned long long>(state.rebuilds - rebuilds_before));
-  nlohmann::json out = {{"version", kVersion},         {"particles", state.particles.size()},
-                        {"steps", options.steps},      {"threads", threads},
-                        {"particle_steps_per_s", rate}, {"ns_per_particle_step", 1e9 / rate},
+  nlohmann::json out = {{"version", kVersion},
+                        {"particles", state.particles.size()},
+                        {"steps", options.steps},
+                        {"threads", threads},
+                        {"particle_steps_per_s", rate},
+                        {"ns_per_particle_step", 1e9 / rate},
                         {"bytes_per_particle", bytes / n},
                         {"bytes_per_particle_with_walls", (bytes + wall_bytes) / n},
                         {"contacts_per_particle", coordination}};
@@ -140,8 +146,8 @@ int bench_command(const BenchOptions& options) {
     const SurfaceField field = surface_field_of(model, state, analysis.surface);
     if (rows.empty() || field.count.empty()) std::fprintf(stderr, "bench: empty analysis\n");
   });
-  const std::string vtk = (std::filesystem::temp_directory_path() /
-                           ("blendem-bench-" + std::to_string(::getpid()) + ".vtp")).string();
+  const std::string vtk =
+      (std::filesystem::temp_directory_path() / ("blendem-bench-" + std::to_string(::getpid()) + ".vtp")).string();
   const double vtk_s = median_seconds(3, [&] { write_vtk_particles(vtk, state.particles, labels); });
   std::error_code ec;
   std::filesystem::remove(vtk, ec);

@@ -25,6 +25,14 @@ bool load_batch_laws(PairBatchIn& in) {
   return true;
 }
 
+bool pair_batch_vectorised() {
+#if defined(BLENDEM_NATIVE_BUILD) || !defined(__x86_64__) || !defined(__GNUC__) || defined(__clang__)
+  return true;  // built for this CPU, or no clones: the compiler's own choice
+#else
+  return __builtin_cpu_supports("avx2");
+#endif
+}
+
 namespace {
 
 // The case's switches as template parameters, so that no select on a loop
@@ -47,7 +55,8 @@ __attribute__((always_inline)) inline void evaluate_entries(const PairBatchIn& i
   // strides, where reading and writing the list's interleaved x, y, z in place
   // keeps GCC from vectorising the loop.
   const Vec3* __restrict springs = in.tangential + first;
-  for (std::uint32_t e = 0; e < count; ++e) out.sx[e] = springs[e].x, out.sy[e] = springs[e].y, out.sz[e] = springs[e].z;
+  for (std::uint32_t e = 0; e < count; ++e)
+    out.sx[e] = springs[e].x, out.sy[e] = springs[e].y, out.sz[e] = springs[e].z;
   const double* __restrict law_k = in.stiffness;
   const double* __restrict law_beta = in.damping_factor;
   const double* __restrict law_mu = in.friction;
@@ -92,8 +101,8 @@ __attribute__((always_inline)) inline void evaluate_entries(const PairBatchIn& i
     if constexpr (kNominal) {
       damping = law_eta[law];
     } else {
-      const double m_eff = kParticleMass ? 0.5 * (1.0 / inv_mass[i] + 1.0 / inv_mass[j])
-                                         : 1.0 / (inv_mass[i] + inv_mass[j]);
+      const double m_eff =
+          kParticleMass ? 0.5 * (1.0 / inv_mass[i] + 1.0 / inv_mass[j]) : 1.0 / (inv_mass[i] + inv_mass[j]);
       damping = law_beta[law] * std::sqrt(m_eff * k);
     }
 

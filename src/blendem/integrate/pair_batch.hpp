@@ -46,6 +46,10 @@ struct PairBatchOut {
 // Copies the laws' numbers into `in`; false when there are more than the batch takes.
 bool load_batch_laws(PairBatchIn& in);
 
+// Whether this CPU runs a vector clone of the batch (AVX2 or wider); without
+// one the scalar kernel is the faster, with the same results.
+bool pair_batch_vectorised();
+
 // Evaluates entries first .. first + count (count ≤ kPairBatch) of the list;
 // owner[e] is the row (particle) of entry first + e. Advances each entry's
 // tangential spring, and zeroes it where the pair is apart.

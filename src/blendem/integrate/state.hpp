@@ -71,6 +71,10 @@ struct State {
   std::uint64_t step = 0;
   ParticleStore particles;
   NeighborList neighbors;
+  // The list before the last rebuild: a rebuild reads it (the springs to carry
+  // over) while writing the new one, then keeps its arrays for the next, so
+  // that no rebuild allocates (and faults in) a hundred megabytes afresh.
+  NeighborList previous_neighbors;
   CellGrid grid;
   std::uint64_t rebuilds = 0;
   std::vector<BodyPose> poses;    // at `time`

@@ -22,8 +22,9 @@ struct PhaseTimer {
 };
 
 ParticleView view_of(ParticleStore& p) {
-  return {p.type.data(),     p.radius.data(),           p.inv_mass.data(), p.position.data(), p.velocity.data(),
-          p.angular_velocity.data(), p.force.data(), p.torque.data(),   p.wall_slots.data()};
+  return {p.type.data(),     p.radius.data(),   p.inv_mass.data(),
+          p.position.data(), p.velocity.data(), p.angular_velocity.data(),
+          p.force.data(),    p.torque.data(),   p.wall_slots.data()};
 }
 
 std::ptrdiff_t blocks_of(std::size_t n) { return static_cast<std::ptrdiff_t>(reduce_block_count(n)); }
@@ -119,7 +120,7 @@ void pair_forces(const Model& model, State& state) {
   in.nominal_masses = state.nominal_masses;
   in.clamp_normal = model.materials.clamp_normal;
   in.dt = model.time_step;
-  const bool batched = load_batch_laws(in);
+  const bool batched = load_batch_laws(in) && pair_batch_vectorised();
   const std::size_t n = p.size();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
@@ -131,9 +132,9 @@ void pair_forces(const Model& model, State& state) {
       continue;
     }
     for (std::size_t i = b * kReduceBlock; i < end; ++i) {
-      const PairTerms t = pair_forces_of(static_cast<std::uint32_t>(i), in.particles, list.offsets.data(),
-                                         in.neighbors, in.tangential, in.laws, in.type_count,
-                                         in.particle_damping_mass, in.nominal_masses, in.dt);
+      const PairTerms t =
+          pair_forces_of(static_cast<std::uint32_t>(i), in.particles, list.offsets.data(), in.neighbors, in.tangential,
+                         in.laws, in.type_count, in.particle_damping_mass, in.nominal_masses, in.dt);
       p.force[i] = t.force;
       p.torque[i] = t.torque;
       note_pair_terms(diag, static_cast<std::uint32_t>(i), t.contacts, t.max_overlap_fraction, t.max_overlap_partner);
@@ -339,9 +340,9 @@ std::string describe_particle(const State& state, std::uint32_t i) {
   const ParticleStore& p = state.particles;
   std::ostringstream out;
   out.precision(6);
-  out << "particle id " << p.id[i] << " at (" << p.position[i].x << ", " << p.position[i].y << ", "
-      << p.position[i].z << ") m, velocity (" << p.velocity[i].x << ", " << p.velocity[i].y << ", "
-      << p.velocity[i].z << ") m/s, step " << state.step << ", t = " << state.time << " s";
+  out << "particle id " << p.id[i] << " at (" << p.position[i].x << ", " << p.position[i].y << ", " << p.position[i].z
+      << ") m, velocity (" << p.velocity[i].x << ", " << p.velocity[i].y << ", " << p.velocity[i].z << ") m/s, step "
+      << state.step << ", t = " << state.time << " s";
   return out.str();
 }
 
@@ -366,9 +367,9 @@ void check_guards(const Model& model, const State& state) {
   if (d.max_overlap_fraction > model.guards.max_overlap_fraction) {
     std::ostringstream out;
     out << "overlap of " << 100 * d.max_overlap_fraction << "% of the diameter, above the limit of "
-        << 100 * model.guards.max_overlap_fraction << "% (guards.max_overlap): "
-        << describe_particle(state, d.max_overlap_particle) << ", in contact with " << describe_partner(model, state)
-        << "; the time step may be too large or a wall moves too fast";
+        << 100 * model.guards.max_overlap_fraction
+        << "% (guards.max_overlap): " << describe_particle(state, d.max_overlap_particle) << ", in contact with "
+        << describe_partner(model, state) << "; the time step may be too large or a wall moves too fast";
     throw StepFault(out.str());
   }
 }
@@ -397,7 +398,8 @@ void prepare(const Model& model, State& state) {
   for (std::size_t i = 0; i < n; ++i) {
     const unsigned type = state.particles.type[i];
     if (type >= model.materials.count()) throw std::invalid_argument("particle type out of range");
-    state.nominal_masses = state.nominal_masses && state.particles.inv_mass[i] == 1.0 / model.materials.materials[type].mass();
+    state.nominal_masses =
+        state.nominal_masses && state.particles.inv_mass[i] == 1.0 / model.materials.materials[type].mass();
   }
   state.block_diagnostics.assign(reduce_block_count(n), BlockDiagnostics{});
   state.block_loads.assign(reduce_block_count(n) * model.bodies.size(), BodyLoad{});
@@ -413,8 +415,8 @@ void resume(const Model& model, State& state) {
   prepare(model, state);
   if (model.neighbor.wall_cull) measure_wall_clearance(model, state);
   if (state.loads.size() != model.bodies.size())
-    throw std::invalid_argument("the checkpoint has " + std::to_string(state.loads.size()) +
-                                " bodies, the case " + std::to_string(model.bodies.size()));
+    throw std::invalid_argument("the checkpoint has " + std::to_string(state.loads.size()) + " bodies, the case " +
+                                std::to_string(model.bodies.size()));
   if (std::fabs(state.time - static_cast<double>(state.step) * model.time_step) > 1e-9 * (1 + state.time))
     throw std::invalid_argument("the checkpoint's time does not match the case's time step");
   state.initialized = true;
@@ -424,8 +426,8 @@ void initialize(const Model& model, State& state) {
   prepare(model, state);
   {
     PhaseTimer t{state.timers, kPhaseNeighbor};
-    maintain_neighbors(state.particles, state.grid, state.neighbors, model.neighbor.skin, model.neighbor.resort_every,
-                       state.rebuilds, true);
+    maintain_neighbors(state.particles, state.grid, state.neighbors, state.previous_neighbors, model.neighbor.skin,
+                       model.neighbor.resort_every, state.rebuilds, true);
     if (model.neighbor.wall_cull) measure_wall_clearance(model, state);
   }
   compute_forces(model, state);
@@ -445,8 +447,9 @@ void step(const Model& model, State& state) {
   update_poses(model, state);
   {
     PhaseTimer t{state.timers, kPhaseNeighbor};
-    const RebuildOutcome rebuilt = maintain_neighbors(state.particles, state.grid, state.neighbors, model.neighbor.skin,
-                                                      model.neighbor.resort_every, state.rebuilds, false);
+    const RebuildOutcome rebuilt =
+        maintain_neighbors(state.particles, state.grid, state.neighbors, state.previous_neighbors, model.neighbor.skin,
+                           model.neighbor.resort_every, state.rebuilds, false);
     if (rebuilt.rebuilt && model.neighbor.wall_cull) measure_wall_clearance(model, state);
   }
   compute_forces(model, state);

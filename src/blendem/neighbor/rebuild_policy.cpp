@@ -1,11 +1,12 @@
 #include "blendem/neighbor/rebuild_policy.hpp"
 
 #include <numeric>
+#include <utility>
 
 namespace blendem {
 
-RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, double skin,
-                                  unsigned resort_every, std::uint64_t& rebuild_count, bool force) {
+RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, NeighborList& previous,
+                                  double skin, unsigned resort_every, std::uint64_t& rebuild_count, bool force) {
   RebuildOutcome outcome;
   if (!force && max_displacement_since_build(list, particles.position) <= 0.5 * skin) return outcome;
   outcome.rebuilt = true;
@@ -22,10 +23,7 @@ RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, Neig
     grid.cell_of.swap(cell_of);
     outcome.resorted = true;
   }
-  NeighborList previous;
-  previous.offsets.swap(list.offsets);
-  previous.partner_id.swap(list.partner_id);
-  previous.tangential.swap(list.tangential);
+  std::swap(previous, list);
   build_neighbor_list(grid, particles.position, particles.radius, particles.id, skin, old_index, previous, list);
   ++rebuild_count;
   return outcome;

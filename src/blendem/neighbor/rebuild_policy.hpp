@@ -17,8 +17,10 @@ struct RebuildOutcome {
 };
 
 // Rebuilds `list` if needed (or if `force` is set). `rebuild_count` counts the
-// rebuilds so far and decides the re-sorts.
-RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, double skin,
-                                  unsigned resort_every, std::uint64_t& rebuild_count, bool force);
+// rebuilds so far and decides the re-sorts. `previous` receives the replaced
+// list, and its arrays (from the rebuild before) hold the new one: the two
+// swap roles at each rebuild and their memory is reused.
+RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, NeighborList& previous,
+                                  double skin, unsigned resort_every, std::uint64_t& rebuild_count, bool force);
 
 }  // namespace blendem

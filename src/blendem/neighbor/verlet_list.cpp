@@ -51,6 +51,15 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
   for (std::size_t i = 0; i < n; ++i) list.offsets[i + 1] += list.offsets[i];
   if (list.offsets[n] > 0xFFFFFFF0u) throw std::runtime_error("neighbor list too large");
   const std::size_t entries = list.offsets[n];
+  // Grown by an eighth when short, not doubled as resize would: the arrays are
+  // reused from rebuild to rebuild (rebuild_policy.hpp) and the list changes
+  // little between builds.
+  if (entries > list.tangential.capacity()) {
+    const std::size_t room = entries + entries / 8;
+    list.neighbors.reserve(room);
+    list.partner_id.reserve(room);
+    list.tangential.reserve(room);
+  }
   list.neighbors.resize(entries);
   list.partner_id.resize(entries);
   list.tangential.resize(entries);
