@@ -62,6 +62,41 @@ TEST(RibbonMixer, RefusesPartsThatDoNotFit) {
   EXPECT_THROW(build_ribbon_mixer(spec), std::invalid_argument);
 }
 
+// The clearances from the spec's formulas against the built meshes: the
+// blade's vertices off the shaft, measured from the shaft axis and the walls
+// (to 0.05 mm: the facets of the rounded edges fall short of the true arcs).
+TEST(RibbonMixer, ClearancesAreTheGapsOfTheBuiltBlade) {
+  for (const double pitch : {0.100, 0.086}) {
+    RibbonMixerSpec spec;
+    spec.pitch = pitch;
+    spec.outer_ribbon_diameter = pitch < 0.1 ? 0.094 : 0.114;
+    const RibbonMixer mixer = build_ribbon_mixer(spec);
+    const double L = spec.casing_length, a = 0.5 * spec.casing_width;
+    double max_r = 0, min_z = L, lower_top = 0, upper_bottom = L;
+    for (const Vec3& v : mixer.blade.vertices) {
+      const double r = std::hypot(v.x - mixer.axis_point.x, v.y - mixer.axis_point.y);
+      if (r < 0.5 * spec.shaft_diameter + 1e-4) continue;  // the shaft runs wall to wall
+      max_r = std::max(max_r, r);
+      min_z = std::min({min_z, v.z, L - v.z});
+      if (v.z < 0.5 * L)
+        lower_top = std::max(lower_top, v.z);
+      else
+        upper_bottom = std::min(upper_bottom, v.z);
+    }
+    const std::vector<Clearance> gaps = ribbon_mixer_clearances(spec);
+    ASSERT_EQ(gaps.size(), 5u);
+    EXPECT_NEAR(gaps[0].gap, a - max_r, 5e-5) << gaps[0].what;
+    EXPECT_NEAR(gaps[1].gap, min_z, 5e-5) << gaps[1].what;
+    EXPECT_NEAR(gaps[2].gap, upper_bottom - lower_top, 1e-4) << gaps[2].what;
+    EXPECT_NEAR(gaps[3].gap,
+                0.5 * spec.outer_ribbon_diameter - spec.outer_ribbon_width - 0.5 * spec.inner_ribbon_diameter, 1e-12);
+  }
+  // The paper's mixer: 8 mm to the trough, 1 mm to the end walls.
+  const std::vector<Clearance> paper = ribbon_mixer_clearances(RibbonMixerSpec{});
+  EXPECT_NEAR(paper[0].gap, 0.008, 1e-12);
+  EXPECT_NEAR(paper[1].gap, 0.001, 1e-12);
+}
+
 TEST(MeshShapes, SolidsHaveTheirExactVolumes) {
   EXPECT_NEAR(box_mesh({0, 0, 0}, {1, 2, 3}).volume(), 6.0, 1e-12);
   const double sphere = 4.0 / 3.0 * 3.14159265358979 * 8;

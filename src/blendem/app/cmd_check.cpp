@@ -9,6 +9,26 @@
 #include "blendem/io/case_file.hpp"
 
 namespace blendem {
+namespace {
+
+// A coarse bead must still pass where the original beads flowed: a gap that
+// admits the original beads but is narrower than kOpenGap coarse diameters
+// catches and wedges coarse beads that the originals slip through
+// (docs/RESULTS.md, the coarse-grain checks).
+constexpr double kOpenGap = 3;
+
+void print_clearances(const std::vector<Clearance>& gaps, double original_d, double coarse_d) {
+  if (gaps.empty()) return;
+  std::printf("  clearances       (gap: original beads across, coarse beads across)\n");
+  for (const Clearance& g : gaps) {
+    const bool admits_original = g.gap >= original_d, opens_coarse = g.gap >= kOpenGap * coarse_d;
+    const bool caught = admits_original && !opens_coarse;
+    std::printf("    %-46s %6.3g mm: %5.2g, %5.2g%s\n", g.what, g.gap * 1e3, g.gap / original_d, g.gap / coarse_d,
+                caught ? "  <- coarse beads caught where the originals pass" : "");
+  }
+}
+
+}  // namespace
 
 int check_command(const std::string& case_file) {
   Case c;
@@ -29,19 +49,23 @@ int check_command(const std::string& case_file) {
   if (c.coarse_grain != 1) {
     const Material& o = c.original_material;
     const double group = std::pow(c.coarse_grain, 3);
-    std::printf("coarse grain       l = %.4g: each coarse bead stands for l³ = %.4g original beads "
-                "(docs/COARSE_GRAIN.md)\n",
-                c.coarse_grain, group);
+    std::printf(
+        "coarse grain       l = %.4g: each coarse bead stands for l³ = %.4g original beads "
+        "(docs/COARSE_GRAIN.md)\n",
+        c.coarse_grain, group);
     std::printf("  original beads   %zu of d = %.4g mm, m = %.6g kg, k = %.6g N/m\n", c.original_count,
                 o.diameter * 1e3, o.mass(), o.stiffness);
-    std::printf("  coarse beads     %zu of d = l·d = %.4g mm, m = l³·m = %.6g kg, k = l³·k = %.6g N/m (η = l³·η; "
-                "e, μ and Δt unchanged)\n",
-                c.particles.count, m.diameter * 1e3, m.mass(), m.stiffness);
-    std::printf("  mass represented %.6g kg of %.6g kg asked (the count is rounded)\n",
-                m.mass() * c.particles.count, o.mass() * c.original_count);
-    std::printf("  analysis         cells from the original d (%.4g mm), N_rand counts coarse beads; top layer %.4g mm\n",
-                o.diameter * 1e3, c.analysis.surface.depth * 1e3);
+    std::printf(
+        "  coarse beads     %zu of d = l·d = %.4g mm, m = l³·m = %.6g kg, k = l³·k = %.6g N/m (η = l³·η; "
+        "e, μ and Δt unchanged)\n",
+        c.particles.count, m.diameter * 1e3, m.mass(), m.stiffness);
+    std::printf("  mass represented %.6g kg of %.6g kg asked (the count is rounded)\n", m.mass() * c.particles.count,
+                o.mass() * c.original_count);
+    std::printf(
+        "  analysis         cells from the original d (%.4g mm), N_rand counts coarse beads; top layer %.4g mm\n",
+        o.diameter * 1e3, c.analysis.surface.depth * 1e3);
     if (!c.fill_bed.empty()) std::printf("  starting bed     built from %s\n", c.fill_bed.c_str());
+    print_clearances(c.mixer_clearances, o.diameter, m.diameter);
     std::printf("\nthe coarse system that runs:\n");
   }
   std::printf("particles          %zu of d = %.4g mm, ρ = %.4g kg/m³\n", c.particles.count, m.diameter * 1e3,
@@ -55,17 +79,15 @@ int check_command(const std::string& case_file) {
   for (std::size_t b = 0; b < model.bodies.size(); ++b) {
     const Body& body = model.bodies[b];
     const double eta = model.wall(static_cast<unsigned>(b), 0).damping_factor * std::sqrt(mass * k);
-    std::printf("η particle–wall '%s'  %.6g N·s/m  (e = %.3g, μ = %.3g, contact time %.6g s)%s\n",
-                body.name.c_str(), eta, body.restitution, body.friction, contact_duration(k, mass, eta),
-                body.motion.enabled ? "" : "");
+    std::printf("η particle–wall '%s'  %.6g N·s/m  (e = %.3g, μ = %.3g, contact time %.6g s)%s\n", body.name.c_str(),
+                eta, body.restitution, body.friction, contact_duration(k, mass, eta), body.motion.enabled ? "" : "");
     if (body.motion.enabled)
       std::printf("  turns at %.4g rpm about (%.3g, %.3g, %.3g) through (%.4g, %.4g, %.4g) m, ramp %.3g s\n",
                   body.motion.speed * 60 / (2 * kPi), body.motion.axis.x, body.motion.axis.y, body.motion.axis.z,
-                  body.motion.axis_point.x, body.motion.axis_point.y, body.motion.axis_point.z,
-                  body.motion.ramp_time);
+                  body.motion.axis_point.x, body.motion.axis_point.y, body.motion.axis_point.z, body.motion.ramp_time);
   }
-  std::printf("time step          %.4g s; criterion (π/5)·√(m/k) = %.4g s (Eq. 15), ratio %.2f\n",
-              model.time_step, c.critical_time_step, model.time_step / c.critical_time_step);
+  std::printf("time step          %.4g s; criterion (π/5)·√(m/k) = %.4g s (Eq. 15), ratio %.2f\n", model.time_step,
+              c.critical_time_step, model.time_step / c.critical_time_step);
   std::printf("steps              %.0f for %.4g s\n", std::round(c.duration / model.time_step), c.duration);
   std::printf("resting bead       overlap m·g/k = %.4g µm (%.3g%% of d)\n", mass * g / k * 1e6,
               100 * mass * g / k / m.diameter);
@@ -77,10 +99,11 @@ int check_command(const std::string& case_file) {
   const double floor_area = extent.x * extent.z;
   const double height = c.particles.count * kPi * std::pow(m.diameter, 3) / 6 / (0.6 * floor_area);
   const double layers = height / m.diameter;
-  std::printf("bed under its weight ≈ %.3g mm high (packing 0.6 over %.4g × %.4g mm); bottom overlap ≈ %.3g µm "
-              "(%.3g%% of d)\n",
-              height * 1e3, extent.x * 1e3, extent.z * 1e3, layers * mass * g / k * 1e6,
-              100 * layers * mass * g / k / m.diameter);
+  std::printf(
+      "bed under its weight ≈ %.3g mm high (packing 0.6 over %.4g × %.4g mm); bottom overlap ≈ %.3g µm "
+      "(%.3g%% of d)\n",
+      height * 1e3, extent.x * 1e3, extent.z * 1e3, layers * mass * g / k * 1e6,
+      100 * layers * mass * g / k / m.diameter);
   std::printf("neighbor skin      %.4g mm, re-sort every %u rebuilds\n", model.neighbor.skin * 1e3,
               model.neighbor.resort_every);
   return kExitOk;

@@ -10,15 +10,15 @@
 namespace blendem {
 namespace {
 
-constexpr int kArcPoints = 10;       // per rounded edge of a ribbon section
-constexpr int kRoundSegments = 48;   // shaft and rods
+constexpr int kArcPoints = 10;        // per rounded edge of a ribbon section
+constexpr int kRoundSegments = 48;    // shaft and rods
 constexpr int kTroughSegments = 256;  // half-cylinder bottom
 
 struct Ribbon {
   double outer_radius, width;
-  double lead;     // m per rad, signed: which way the ribbon conveys
-  double theta0;   // rad
-  double z0;       // m, z of the section centre at theta0
+  double lead;    // m per rad, signed: which way the ribbon conveys
+  double theta0;  // rad
+  double z0;      // m, z of the section centre at theta0
 };
 
 }  // namespace
@@ -67,6 +67,23 @@ void check_ribbon_mixer(const RibbonMixerSpec& s) {
   need(s.segments_per_turn >= 16, "segments_per_turn", "must be at least 16");
 }
 
+std::vector<Clearance> ribbon_mixer_clearances(const RibbonMixerSpec& s) {
+  const double outer_r = 0.5 * s.outer_ribbon_diameter, inner_r = 0.5 * s.inner_ribbon_diameter;
+  const double span = s.pitch * s.turns, lower_start = 0.25 * s.casing_length - 0.5 * span;
+  const double t = s.ribbon_thickness;
+  // A box casing is nearest to the ribbons at its floor and side walls, both
+  // half the width from the shaft, as the trough is everywhere.
+  return {
+      {"outer ribbons to the casing", s.shaft_height() - outer_r},
+      {"ribbon ends to the end walls", lower_start - 0.5 * t},
+      // The end rods stand at the ribbons' middle ends, thicker than the ribbons.
+      {"outer ribbons of the two halves, at the middle",
+       s.casing_length - 2 * (lower_start + span) - 2 * std::max(0.5 * t, 0.5 * s.rod_diameter)},
+      {"inner ribbons to the outer ones", outer_r - s.outer_ribbon_width - inner_r},
+      {"inner ribbons to the shaft", inner_r - s.inner_ribbon_width - 0.5 * s.shaft_diameter},
+  };
+}
+
 RibbonMixer build_ribbon_mixer(const RibbonMixerSpec& s) {
   check_ribbon_mixer(s);
   RibbonMixer m;
@@ -93,7 +110,7 @@ RibbonMixer build_ribbon_mixer(const RibbonMixerSpec& s) {
   append_mesh(m.blade, cylinder_mesh({0, 0, 0}, {0, 0, L}, shaft_r, kRoundSegments));
   m.blade_parts_volume += kPi * shaft_r * shaft_r * L;
   const double turn = 2 * kPi * s.turns, lead = s.pitch / (2 * kPi);
-  const double span = s.pitch * s.turns;            // axial extent of a ribbon's centre line
+  const double span = s.pitch * s.turns;             // axial extent of a ribbon's centre line
   const double lower_start = 0.25 * L - 0.5 * span;  // the lower half's ribbons are centred on L/4
   const int steps = static_cast<int>(std::ceil(s.segments_per_turn * s.turns));
   // A positive turn about +z moves a ribbon with positive lead towards −z, so
@@ -124,8 +141,8 @@ RibbonMixer build_ribbon_mixer(const RibbonMixerSpec& s) {
       const double th = r.theta0 + dtheta, z = r.z0 + r.lead * dtheta;
       const Vec3 dir{std::cos(th), std::sin(th), 0};
       const double start = 0.5 * shaft_r;
-      append_mesh(m.blade, cylinder_mesh(Vec3{0, 0, z} + start * dir, Vec3{0, 0, z} + centre * dir, rod_r,
-                                         kRoundSegments));
+      append_mesh(m.blade,
+                  cylinder_mesh(Vec3{0, 0, z} + start * dir, Vec3{0, 0, z} + centre * dir, rod_r, kRoundSegments));
       m.blade_parts_volume += kPi * rod_r * rod_r * (centre - start);
     }
   }

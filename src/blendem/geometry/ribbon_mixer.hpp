@@ -52,6 +52,15 @@ struct RibbonMixer {
 
 RibbonMixer build_ribbon_mixer(const RibbonMixerSpec& spec);
 
+// The narrowest gaps a bead can be caught in as the blade turns: what a coarse
+// bead l times larger than the original ones must still pass through
+// (docs/COARSE_GRAIN.md).
+struct Clearance {
+  const char* what;
+  double gap = 0;  // m
+};
+std::vector<Clearance> ribbon_mixer_clearances(const RibbonMixerSpec& spec);
+
 }  // namespace blendem
 
 namespace blendem {

@@ -30,9 +30,9 @@ Material read_material(CaseTable& t, MaterialTable& table) {
   m.friction = t.number("friction", m.friction, non_negative());
   m.wall_restitution = t.number("wall_restitution", m.wall_restitution, kRestitution);
   m.wall_friction = t.number("wall_friction", m.wall_friction, non_negative());
-  table.damping_mass =
-      t.choice("damping_mass", "effective", {"effective", "particle"}) == "particle" ? DampingMass::particle
-                                                                                      : DampingMass::effective;
+  table.damping_mass = t.choice("damping_mass", "effective", {"effective", "particle"}) == "particle"
+                           ? DampingMass::particle
+                           : DampingMass::effective;
   table.clamp_normal = t.boolean("normal_force_clamp", true);
   t.finish();
   return m;
@@ -85,12 +85,12 @@ void read_shape(CaseTable& t, std::vector<Shape>& shapes, Bounds& bounds, Triang
 }
 
 void read_body(CaseTable& t, Model& model, const Material& material, Bounds& domain, const WallContext& ctx,
-               std::vector<PendingMesh>& pending, std::vector<std::string>& files,
-               std::vector<TriangleMesh>& looks) {
+               std::vector<PendingMesh>& pending, std::vector<std::string>& files, std::vector<TriangleMesh>& looks) {
   if (t.has("mesh")) {
     const std::size_t before = model.bodies.size();
     read_mesh_body(t, ctx, model, pending, files);
-    for (std::size_t b = before; b < model.bodies.size(); ++b) domain.add(model.bodies[b].bounds_min, model.bodies[b].bounds_max);
+    for (std::size_t b = before; b < model.bodies.size(); ++b)
+      domain.add(model.bodies[b].bounds_min, model.bodies[b].bounds_max);
     return;
   }
   std::vector<Shape> shapes;
@@ -180,7 +180,8 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
     t->finish();
   }
   if (auto t = root.subtable("guards")) {
-    model.guards.max_overlap_fraction = t->number("max_overlap", model.guards.max_overlap_fraction, {0, 1, true, false});
+    model.guards.max_overlap_fraction =
+        t->number("max_overlap", model.guards.max_overlap_fraction, {0, 1, true, false});
     model.guards.max_speed = t->quantity("max_speed", dim::velocity, model.guards.max_speed, positive());
     t->finish();
   }
@@ -202,10 +203,11 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   walls.radius = 0.5 * d;
   std::vector<PendingMesh> pending;
   if (auto t = root.subtable("mixer")) {
-    read_mixer(*t, walls, model, pending);
+    c.mixer_clearances = ribbon_mixer_clearances(read_mixer(*t, walls, model, pending));
     for (const Body& b : model.bodies) domain.add(b.bounds_min, b.bounds_max);
   }
-  for (CaseTable& b : root.array_of_tables("body")) read_body(b, model, material, domain, walls, pending, c.mesh_files, c.body_meshes);
+  for (CaseTable& b : root.array_of_tables("body"))
+    read_body(b, model, material, domain, walls, pending, c.mesh_files, c.body_meshes);
   if (model.bodies.empty()) root.fail("", "the case has no [[body]] and no [mixer]: particles would fall forever");
 
   ParticleSpec& p = c.particles;

@@ -7,6 +7,7 @@
 #include "blendem/analysis/bed_indices.hpp"
 #include "blendem/fill/placement.hpp"
 #include "blendem/fill/settle.hpp"
+#include "blendem/geometry/ribbon_mixer.hpp"
 #include "blendem/geometry/triangle_mesh.hpp"
 #include "blendem/integrate/model.hpp"
 
@@ -42,6 +43,8 @@ struct Case {
   // fill.bed: a snapshot of a settled bed of original beads to start from
   // (resolved from the case's folder); empty: place and settle.
   std::string fill_bed;
+  // [mixer]: the gaps a bead can be caught in (check compares them with the beads).
+  std::vector<Clearance> mixer_clearances;
 };
 
 struct CaseLoadOptions {

@@ -1,7 +1,8 @@
 #include "blendem/io/case_walls.hpp"
 
-#include <filesystem>
 #include <spdlog/spdlog.h>
+
+#include <filesystem>
 
 #include "blendem/geometry/ribbon_mixer.hpp"
 #include "blendem/geometry/stl_reader.hpp"
@@ -80,7 +81,7 @@ void read_mesh_body(CaseTable& t, const WallContext& ctx, Model& model, std::vec
   t.finish();
 }
 
-void read_mixer(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending) {
+RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending) {
   t.choice("type", "ribbon_mixer", {"ribbon_mixer"});
   RibbonMixerSpec spec;
   spec.box_casing = t.choice("casing", "trough", {"trough", "box"}) == "box";
@@ -124,6 +125,7 @@ void read_mixer(CaseTable& t, const WallContext& ctx, Model& model, std::vector<
   pending.push_back(std::move(casing));
   pending.push_back(std::move(blade));
   t.finish();
+  return spec;
 }
 
 void bake_pending_meshes(std::vector<PendingMesh>& pending, const WallContext& ctx, Model& model, bool bake) {

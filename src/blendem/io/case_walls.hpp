@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "blendem/geometry/ribbon_mixer.hpp"
 #include "blendem/geometry/triangle_mesh.hpp"
 #include "blendem/integrate/model.hpp"
 #include "blendem/io/case_table.hpp"
@@ -37,7 +38,8 @@ void read_mesh_body(CaseTable& t, const WallContext& ctx, Model& model, std::vec
                     std::vector<std::string>& files);
 
 // [mixer] type = "ribbon_mixer": the casing and the turning blade.
-void read_mixer(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending);
+// Returns the mixer's spec (for its clearances).
+RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending);
 
 // Decides "auto" sides, bakes or loads every grid and points the shapes at them
 // (with `bake` false, only decides the sides: for a reader that never steps).
