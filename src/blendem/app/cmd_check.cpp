@@ -24,7 +24,7 @@ void print_clearances(const std::vector<Clearance>& gaps, double original_d, dou
     const bool admits_original = g.gap >= original_d, opens_coarse = g.gap >= kOpenGap * coarse_d;
     const bool caught = admits_original && !opens_coarse;
     std::printf("    %-46s %6.3g mm: %5.2g, %5.2g%s\n", g.what, g.gap * 1e3, g.gap / original_d, g.gap / coarse_d,
-                caught ? "  <- coarse beads caught where the originals pass" : "");
+                caught ? "  <- under 3 coarse beads: they can be caught where the originals pass" : "");
   }
 }
 
