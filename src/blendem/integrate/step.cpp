@@ -63,6 +63,15 @@ void note_pair_terms(BlockDiagnostics& diag, std::uint32_t i, std::uint32_t cont
   }
 }
 
+// Row i through the scalar kernel.
+void pair_row_scalar(const PairBatchIn& in, const std::uint32_t* offsets, std::size_t i, BlockDiagnostics& diag) {
+  const PairTerms t = pair_forces_of(static_cast<std::uint32_t>(i), in.particles, offsets, in.neighbors, in.tangential,
+                                     in.laws, in.type_count, in.particle_damping_mass, in.nominal_masses, in.dt);
+  in.particles.force[i] = t.force;
+  in.particles.torque[i] = t.torque;
+  note_pair_terms(diag, static_cast<std::uint32_t>(i), t.contacts, t.max_overlap_fraction, t.max_overlap_partner);
+}
+
 // Rows [i, end) of one block in batches of whole rows (pair_batch.hpp); a row
 // longer than a batch goes through the scalar kernel, with the same result.
 void pair_forces_of_block(const PairBatchIn& in, const std::uint32_t* offsets, std::size_t i, std::size_t end,
@@ -75,12 +84,7 @@ void pair_forces_of_block(const PairBatchIn& in, const std::uint32_t* offsets, s
     std::size_t stop = i;
     while (stop < end && offsets[stop + 1] - first <= kPairBatch) ++stop;
     if (stop == i) {
-      const PairTerms t = pair_forces_of(static_cast<std::uint32_t>(i), p, offsets, in.neighbors, in.tangential,
-                                         in.laws, in.type_count, in.particle_damping_mass, in.nominal_masses, in.dt);
-      p.force[i] = t.force;
-      p.torque[i] = t.torque;
-      note_pair_terms(diag, static_cast<std::uint32_t>(i), t.contacts, t.max_overlap_fraction, t.max_overlap_partner);
-      ++i;
+      pair_row_scalar(in, offsets, i++, diag);
       continue;
     }
     for (std::size_t r = i; r < stop; ++r)
@@ -131,14 +135,7 @@ void pair_forces(const Model& model, State& state) {
       pair_forces_of_block(in, list.offsets.data(), b * kReduceBlock, end, diag);
       continue;
     }
-    for (std::size_t i = b * kReduceBlock; i < end; ++i) {
-      const PairTerms t =
-          pair_forces_of(static_cast<std::uint32_t>(i), in.particles, list.offsets.data(), in.neighbors, in.tangential,
-                         in.laws, in.type_count, in.particle_damping_mass, in.nominal_masses, in.dt);
-      p.force[i] = t.force;
-      p.torque[i] = t.torque;
-      note_pair_terms(diag, static_cast<std::uint32_t>(i), t.contacts, t.max_overlap_fraction, t.max_overlap_partner);
-    }
+    for (std::size_t i = b * kReduceBlock; i < end; ++i) pair_row_scalar(in, list.offsets.data(), i, diag);
   }
 }
 
@@ -246,6 +243,20 @@ void wall_forces(const Model& model, State& state) {
   }
 }
 
+// Records a non-finite value and the fastest particle of a block.
+void note_motion(BlockDiagnostics& diag, std::uint32_t i, Vec3 x, Vec3 v, Vec3 w) {
+  const double v2 = norm2(v);
+  const double sum = v2 + norm2(x) + norm2(w);
+  if (!std::isfinite(sum) && !diag.found_nan) {
+    diag.found_nan = true;
+    diag.nan_particle = i;
+  }
+  if (v2 > diag.max_speed2) {
+    diag.max_speed2 = v2;
+    diag.fastest_particle = i;
+  }
+}
+
 // The closing half kick with the scan for NaN and the fastest particle in the
 // same pass over the particles, block by block.
 void kick_and_scan(const Model& model, State& state) {
@@ -264,16 +275,7 @@ void kick_and_scan(const Model& model, State& state) {
       const Vec3 w = p.angular_velocity[i] + (half * p.inv_inertia[i]) * p.torque[i];
       p.velocity[i] = v;
       p.angular_velocity[i] = w;
-      const double v2 = norm2(v);
-      const double sum = v2 + norm2(p.position[i]) + norm2(w);
-      if (!std::isfinite(sum) && !diag.found_nan) {
-        diag.found_nan = true;
-        diag.nan_particle = static_cast<std::uint32_t>(i);
-      }
-      if (v2 > diag.max_speed2) {
-        diag.max_speed2 = v2;
-        diag.fastest_particle = static_cast<std::uint32_t>(i);
-      }
+      note_motion(diag, static_cast<std::uint32_t>(i), p.position[i], v, w);
     }
   }
 }
@@ -289,16 +291,7 @@ void scan_velocities(State& state) {
     diag.found_nan = false;
     const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
     for (std::size_t i = b * kReduceBlock; i < end; ++i) {
-      const double v2 = norm2(p.velocity[i]);
-      const double sum = v2 + norm2(p.position[i]) + norm2(p.angular_velocity[i]);
-      if (!std::isfinite(sum) && !diag.found_nan) {
-        diag.found_nan = true;
-        diag.nan_particle = static_cast<std::uint32_t>(i);
-      }
-      if (v2 > diag.max_speed2) {
-        diag.max_speed2 = v2;
-        diag.fastest_particle = static_cast<std::uint32_t>(i);
-      }
+      note_motion(diag, static_cast<std::uint32_t>(i), p.position[i], p.velocity[i], p.angular_velocity[i]);
     }
   }
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <utility>
 
 #include "blendem/fill/lattice.hpp"
 #include "blendem/integrate/step.hpp"
@@ -25,6 +26,14 @@ bool read_settled(const std::string& cache, ParticleStore& p) {
     p.angular_velocity[s.id[k]] = s.angular_velocity[k];
   }
   return true;
+}
+
+void keep_settled(const std::string& cache_dir, const std::string& cache, State& state) {
+  std::filesystem::create_directories(cache_dir);
+  write_snapshot(cache, state);
+  State settled;
+  settled.particles = state.particles;
+  state = std::move(settled);
 }
 
 ReferenceBed reference_bed_unsettled(std::size_t particles) {
@@ -75,11 +84,7 @@ ReferenceBed reference_bed(std::size_t particles, const std::string& cache_dir, 
     for (int s = 0; s < 100; ++s) step(settling, bed.state);
   log("settled after " + std::to_string(bed.state.time) + " s, max speed " +
       std::to_string(bed.state.diagnostics.max_speed) + " m/s");
-  std::filesystem::create_directories(cache_dir);
-  write_snapshot(cache, bed.state);
-  State settled;
-  settled.particles = bed.state.particles;
-  bed.state = std::move(settled);
+  keep_settled(cache_dir, cache, bed.state);
   return bed;
 }
 

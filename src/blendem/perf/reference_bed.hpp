@@ -10,14 +10,18 @@
 namespace blendem {
 
 struct ReferenceBed {
-  Model model;  // Table 1, Δt = 1e-5 s, the box as one body of six planes
-  State state;  // settled
+  Model model;          // Table 1, Δt = 1e-5 s, the box as one body of six planes
+  State state;          // settled
   double box_side = 0;  // m
 };
 
 // Puts the settled positions and velocities of the snapshot `cache` (by id)
 // into `particles`; false when there is no such file or it holds another count.
 bool read_settled(const std::string& cache, ParticleStore& particles);
+
+// Writes the settled `state` to `cache` (in `cache_dir`), and leaves in it the
+// particles alone, as a fresh state the benchmark initialises.
+void keep_settled(const std::string& cache_dir, const std::string& cache, State& state);
 
 // The model for about `particles` beads (the box side is chosen for the count).
 ReferenceBed reference_bed_unsettled(std::size_t particles);

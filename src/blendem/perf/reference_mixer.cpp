@@ -5,7 +5,6 @@
 #include "blendem/fill/placement.hpp"
 #include "blendem/fill/settle.hpp"
 #include "blendem/io/case_file.hpp"
-#include "blendem/io/snapshot.hpp"
 #include "blendem/perf/reference_bed.hpp"
 
 namespace blendem {
@@ -17,15 +16,15 @@ std::string mixer_case(std::size_t particles) {
   return "name = \"bench_mixer\"\n"
          "[simulation]\ntime_step = \"1e-5 s\"\n"
          "[mixer]\ntype = \"ribbon_mixer\"\nspeed = \"60 rpm\"\n"
-         "[particles]\ncount = " + std::to_string(particles) +
+         "[particles]\ncount = " +
+         std::to_string(particles) +
          "\nlattice = \"fcc\"\nspacing = \"1.65 mm\"\njitter = \"0.07 mm\"\n"
          "[fill]\nrest_speed = \"5 mm/s\"\nmax_time = \"5 s\"\n";
 }
 
 }  // namespace
 
-ReferenceMixer reference_mixer(std::size_t particles, const std::string& cache_dir,
-                               void (*log)(const std::string&)) {
+ReferenceMixer reference_mixer(std::size_t particles, const std::string& cache_dir, void (*log)(const std::string&)) {
   CaseLoadOptions load;
   load.cache_dir = cache_dir;
   Case c = load_case_text(mixer_case(particles), "bench_mixer.toml", load);
@@ -42,11 +41,7 @@ ReferenceMixer reference_mixer(std::size_t particles, const std::string& cache_d
   log("settling the mixer with " + std::to_string(particles) + " beads once (cached in " + cache_dir + ")");
   const SettleReport r = settle_bed(c.model, mixer.state, c.fill);
   log("settled after " + std::to_string(r.time) + " s" + (r.at_rest ? "" : " (not quite at rest)"));
-  std::filesystem::create_directories(cache_dir);
-  write_snapshot(cache, mixer.state);
-  State settled;
-  settled.particles = mixer.state.particles;
-  mixer.state = std::move(settled);
+  keep_settled(cache_dir, cache, mixer.state);
   return mixer;
 }
 
