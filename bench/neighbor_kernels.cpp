@@ -45,10 +45,10 @@ void BM_NeighborListBuild(benchmark::State& state) {
   const std::vector<std::uint32_t> order = bed.grid.particles;
   bed.particles.apply_permutation(order);
   bed.grid.assign(bed.particles.position);
-  NeighborList previous, list;
+  NeighborList list;
+  const SpringCarry no_springs;
   for (auto _ : state) {
-    build_neighbor_list(bed.grid, bed.particles.position, bed.particles.radius, bed.particles.id, kSkin, {}, previous,
-                        list);
+    build_neighbor_list(bed.grid, bed.particles.position, bed.particles.radius, kSkin, {}, no_springs, list);
     benchmark::DoNotOptimize(list.neighbors.data());
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));

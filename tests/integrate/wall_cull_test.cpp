@@ -18,10 +18,9 @@ bool bitwise_equal(const ParticleStore& a, const ParticleStore& b) {
     return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
   };
   bool slots = a.wall_slots.size() == b.wall_slots.size();
-  for (std::size_t k = 0; slots && k < a.wall_slots.size(); ++k)
-    slots = a.wall_slots[k].shape == b.wall_slots[k].shape &&
-            std::memcmp(&a.wall_slots[k].tangential_displacement, &b.wall_slots[k].tangential_displacement,
-                        sizeof(Vec3)) == 0;
+  for (std::size_t i = 0; slots && i < a.wall_slots.size(); ++i)
+    slots = std::memcmp(a.wall_slots[i].shape, b.wall_slots[i].shape, sizeof(a.wall_slots[i].shape)) == 0 &&
+            std::memcmp(a.wall_slots[i].spring, b.wall_slots[i].spring, sizeof(a.wall_slots[i].spring)) == 0;
   return slots && same(a.id, b.id) && same(a.position, b.position) && same(a.velocity, b.velocity) &&
          same(a.angular_velocity, b.angular_velocity) && same(a.force, b.force) && same(a.torque, b.torque);
 }

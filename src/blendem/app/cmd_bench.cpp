@@ -93,10 +93,7 @@ int bench_command(const BenchOptions& options) {
 
   const double n = static_cast<double>(state.particles.size());
   const double rate = n * options.steps / wall;
-  // The list counts twice: a rebuild holds the old list (springs to carry
-  // over) and the new one, and keeps both (State::previous_neighbors).
-  const std::size_t list_bytes = std::max(state.neighbors.bytes(), state.previous_neighbors.bytes());
-  const double bytes = static_cast<double>(state.particles.bytes() + 2 * list_bytes + state.grid.bytes());
+  const double bytes = static_cast<double>(state_bytes(state));
   double wall_bytes = 0;  // the SDF grids, shared by any number of beads
   for (const auto& g : model.grid_store) wall_bytes += static_cast<double>(g->bytes());
   const double coordination = 2.0 * state.diagnostics.contacts / n;  // particle–particle

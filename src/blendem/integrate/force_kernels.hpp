@@ -23,7 +23,7 @@ struct ParticleView {
   const Vec3* __restrict angular_velocity;
   Vec3* __restrict force;
   Vec3* __restrict torque;
-  WallContactSlot* __restrict wall_slots;
+  WallSlots* __restrict wall_slots;
 };
 
 struct PairTerms {
@@ -89,26 +89,25 @@ struct WallTerms {
   std::uint32_t max_overlap_shape = 0;  // global shape index of the deepest wall contact
 };
 
-// Finds the history slot of `shape` among a particle's wall slots, or claims a
-// free one; returns nullptr when all are taken.
-BLENDEM_HD inline WallContactSlot* wall_slot_for(WallContactSlot* slots, std::int32_t shape) {
-  WallContactSlot* free_slot = nullptr;
+// Finds the spring of `shape` among a particle's wall slots, or claims a free
+// slot; returns nullptr when all are taken.
+BLENDEM_HD inline Vec3* wall_spring_for(WallSlots& slots, std::int16_t shape) {
+  int free_slot = -1;
   for (int s = 0; s < kWallSlots; ++s) {
-    if (slots[s].shape == shape) return &slots[s];
-    if (slots[s].shape == kNoShape && !free_slot) free_slot = &slots[s];
+    if (slots.shape[s] == shape) return &slots.spring[s];
+    if (slots.shape[s] == kNoShape && free_slot < 0) free_slot = s;
   }
-  if (free_slot) {
-    free_slot->shape = shape;
-    free_slot->tangential_displacement = Vec3{};
-  }
-  return free_slot;
+  if (free_slot < 0) return nullptr;
+  slots.shape[free_slot] = shape;
+  slots.spring[free_slot] = Vec3{};
+  return &slots.spring[free_slot];
 }
 
-BLENDEM_HD inline void release_wall_slot(WallContactSlot* slots, std::int32_t shape) {
+BLENDEM_HD inline void release_wall_slot(WallSlots& slots, std::int16_t shape) {
   for (int s = 0; s < kWallSlots; ++s)
-    if (slots[s].shape == shape) {
-      slots[s].shape = kNoShape;
-      slots[s].tangential_displacement = Vec3{};
+    if (slots.shape[s] == shape) {
+      slots.shape[s] = kNoShape;
+      slots.spring[s] = Vec3{};
     }
 }
 
@@ -121,12 +120,12 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
                                       WallTerms& out, Load& load) {
   const Vec3 r = p.position[i];
   const double R = p.radius[i];
-  WallContactSlot* slots = p.wall_slots + static_cast<std::size_t>(i) * kWallSlots;
+  WallSlots& slots = p.wall_slots[i];
   const Vec3 r_body = moving ? transpose_times(pose.rotation, r - pose.axis_point) + pose.axis_point : r;
   for (unsigned s = first_shape; s < first_shape + shape_count; ++s) {
     const DistanceSample sample = sample_shape(shapes[s], grids, r_body);
     if (sample.distance >= R) {
-      release_wall_slot(slots, static_cast<std::int32_t>(s));
+      release_wall_slot(slots, static_cast<std::int16_t>(s));
       continue;
     }
     const double glen = norm(sample.gradient);
@@ -140,9 +139,9 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
     g.overlap = R - sample.distance;
     g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -R * n)) - wall_velocity;
     g.damping = nominal_masses ? law.nominal_damping : damping_coefficient(law, 1.0 / p.inv_mass[i]);
-    WallContactSlot* slot = wall_slot_for(slots, static_cast<std::int32_t>(s));
+    Vec3* slot = wall_spring_for(slots, static_cast<std::int16_t>(s));
     Vec3 scratch;
-    Vec3& spring = slot ? slot->tangential_displacement : scratch;
+    Vec3& spring = slot ? *slot : scratch;
     if (!slot) ++out.lost_histories;
     const ContactForce f = evaluate_contact(law, g, dt, spring);
     out.force += f.force;

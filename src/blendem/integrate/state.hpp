@@ -71,10 +71,9 @@ struct State {
   std::uint64_t step = 0;
   ParticleStore particles;
   NeighborList neighbors;
-  // The list before the last rebuild: a rebuild reads it (the springs to carry
-  // over) while writing the new one, then keeps its arrays for the next, so
-  // that no rebuild allocates (and faults in) a hundred megabytes afresh.
-  NeighborList previous_neighbors;
+  // The live springs at the last rebuild, carried into the list rebuilt in
+  // place; kept so that no rebuild allocates (and faults in) its arrays afresh.
+  SpringCarry spring_carry;
   CellGrid grid;
   std::uint64_t rebuilds = 0;
   std::vector<BodyPose> poses;    // at `time`
@@ -100,5 +99,13 @@ struct State {
   std::vector<BodyLoad> block_loads;  // [block * body count + body]
   PhaseTimers timers;
 };
+
+// Bytes that the state holds (capacities), for the memory figures of `bench`.
+inline std::size_t state_bytes(const State& s) {
+  auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return s.particles.bytes() + s.neighbors.bytes() + s.spring_carry.bytes() + s.grid.bytes() + held(s.poses) +
+         held(s.loads) + held(s.wall_clearance) + held(s.cull_angle) + held(s.cull_slack) + held(s.culled_last) +
+         held(s.block_diagnostics) + held(s.block_loads);
+}
 
 }  // namespace blendem

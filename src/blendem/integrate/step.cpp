@@ -219,7 +219,7 @@ void wall_forces(const Model& model, State& state) {
           // Out of reach: exactly what sampling would find (no contact, no history).
           std::uint8_t& was_culled = state.culled_last[i * bodies + k];
           for (unsigned s = body.first_shape; !was_culled && s < body.first_shape + body.shape_count; ++s)
-            release_wall_slot(p.wall_slots.data() + i * kWallSlots, static_cast<std::int32_t>(s));
+            release_wall_slot(p.wall_slots[i], static_cast<std::int16_t>(s));
           was_culled = 1;
           ++diag.culled_wall_tests;
           continue;
@@ -419,7 +419,7 @@ void initialize(const Model& model, State& state) {
   prepare(model, state);
   {
     PhaseTimer t{state.timers, kPhaseNeighbor};
-    maintain_neighbors(state.particles, state.grid, state.neighbors, state.previous_neighbors, model.neighbor.skin,
+    maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
                        model.neighbor.resort_every, state.rebuilds, true);
     if (model.neighbor.wall_cull) measure_wall_clearance(model, state);
   }
@@ -441,7 +441,7 @@ void step(const Model& model, State& state) {
   {
     PhaseTimer t{state.timers, kPhaseNeighbor};
     const RebuildOutcome rebuilt =
-        maintain_neighbors(state.particles, state.grid, state.neighbors, state.previous_neighbors, model.neighbor.skin,
+        maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
                            model.neighbor.resort_every, state.rebuilds, false);
     if (rebuilt.rebuilt && model.neighbor.wall_cull) measure_wall_clearance(model, state);
   }

@@ -107,11 +107,11 @@ void write_checkpoint(const std::string& path, const State& state, std::uint64_t
   w.put_array(p.force);
   w.put_array(p.torque);
   // Field by field: the struct's padding would make the file's bytes vary.
-  std::vector<std::int32_t> slot_shape(p.wall_slots.size());
-  std::vector<Vec3> slot_spring(p.wall_slots.size());
-  for (std::size_t k = 0; k < p.wall_slots.size(); ++k) {
-    slot_shape[k] = p.wall_slots[k].shape;
-    slot_spring[k] = p.wall_slots[k].tangential_displacement;
+  std::vector<std::int32_t> slot_shape(p.wall_slots.size() * kWallSlots);
+  std::vector<Vec3> slot_spring(slot_shape.size());
+  for (std::size_t k = 0; k < slot_shape.size(); ++k) {
+    slot_shape[k] = p.wall_slots[k / kWallSlots].shape[k % kWallSlots];
+    slot_spring[k] = p.wall_slots[k / kWallSlots].spring[k % kWallSlots];
   }
   w.put_array(slot_shape);
   w.put_array(slot_spring);
@@ -119,7 +119,11 @@ void write_checkpoint(const std::string& path, const State& state, std::uint64_t
   w.put(list.skin);
   w.put_array(list.offsets);
   w.put_array(list.neighbors);
-  w.put_array(list.partner_id);
+  // The partners' stable ids: redundant with the indices, kept in the format
+  // so that a reader can check the two against each other.
+  std::vector<std::uint32_t> partner_id(list.neighbors.size());
+  for (std::size_t k = 0; k < partner_id.size(); ++k) partner_id[k] = p.id[list.neighbors[k]];
+  w.put_array(partner_id);
   w.put_array(list.tangential);
   w.put_array(list.built_at);
   w.put_array(state.loads);
@@ -201,14 +205,20 @@ void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& st
   std::vector<Vec3> slot_spring;
   r.get_array(slot_shape, n * kWallSlots);
   r.get_array(slot_spring, n * kWallSlots);
-  p.wall_slots.resize(n * kWallSlots);
-  for (std::size_t k = 0; k < p.wall_slots.size(); ++k) p.wall_slots[k] = {slot_shape[k], slot_spring[k]};
+  p.wall_slots.resize(n);
+  for (std::size_t k = 0; k < slot_shape.size(); ++k) {
+    if (slot_shape[k] < kNoShape || slot_shape[k] >= static_cast<std::int32_t>(kMaxWallShapes))
+      throw InputError(path + ": corrupt checkpoint (wall slot)");
+    p.wall_slots[k / kWallSlots].shape[k % kWallSlots] = static_cast<std::int16_t>(slot_shape[k]);
+    p.wall_slots[k / kWallSlots].spring[k % kWallSlots] = slot_spring[k];
+  }
   NeighborList& list = s.neighbors;
   r.get(list.skin);
   r.get_array(list.offsets, n + 1);
   r.get_array(list.neighbors);
   const std::uint64_t entries = list.neighbors.size();
-  r.get_array(list.partner_id, entries);
+  std::vector<std::uint32_t> partner_id;
+  r.get_array(partner_id, entries);
   r.get_array(list.tangential, entries);
   r.get_array(list.built_at, n);
   r.get_array(s.loads);
@@ -222,8 +232,9 @@ void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& st
     throw InputError(path + ": corrupt checkpoint (neighbor list)");
   for (std::size_t i = 0; i < n; ++i)
     if (list.offsets[i] > list.offsets[i + 1]) throw InputError(path + ": corrupt checkpoint (neighbor list)");
-  for (std::uint32_t j : list.neighbors)
-    if (j >= n) throw InputError(path + ": corrupt checkpoint (neighbor index)");
+  for (std::size_t k = 0; k < entries; ++k)
+    if (list.neighbors[k] >= n || partner_id[k] != p.id[list.neighbors[k]])
+      throw InputError(path + ": corrupt checkpoint (neighbor index)");
   std::vector<char> seen(n, 0);
   for (std::uint32_t id : p.id) {
     if (id >= n || seen[id]) throw InputError(path + ": corrupt checkpoint (particle ids)");

@@ -1,11 +1,10 @@
 #include "blendem/neighbor/rebuild_policy.hpp"
 
 #include <numeric>
-#include <utility>
 
 namespace blendem {
 
-RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, NeighborList& previous,
+RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, SpringCarry& carry,
                                   double skin, unsigned resort_every, std::uint64_t& rebuild_count, bool force) {
   RebuildOutcome outcome;
   if (!force && max_displacement_since_build(list, particles.position) <= 0.5 * skin) return outcome;
@@ -23,8 +22,8 @@ RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, Neig
     grid.cell_of.swap(cell_of);
     outcome.resorted = true;
   }
-  std::swap(previous, list);
-  build_neighbor_list(grid, particles.position, particles.radius, particles.id, skin, old_index, previous, list);
+  collect_springs(list, carry);
+  build_neighbor_list(grid, particles.position, particles.radius, skin, old_index, carry, list);
   ++rebuild_count;
   return outcome;
 }

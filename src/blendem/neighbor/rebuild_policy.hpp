@@ -16,11 +16,10 @@ struct RebuildOutcome {
   bool resorted = false;
 };
 
-// Rebuilds `list` if needed (or if `force` is set). `rebuild_count` counts the
-// rebuilds so far and decides the re-sorts. `previous` receives the replaced
-// list, and its arrays (from the rebuild before) hold the new one: the two
-// swap roles at each rebuild and their memory is reused.
-RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, NeighborList& previous,
+// Rebuilds `list` in place if needed (or if `force` is set), its live springs
+// carried over through `carry`. `rebuild_count` counts the rebuilds so far and
+// decides the re-sorts.
+RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, SpringCarry& carry,
                                   double skin, unsigned resort_every, std::uint64_t& rebuild_count, bool force);
 
 }  // namespace blendem

@@ -6,12 +6,24 @@
 
 namespace blendem {
 
-std::size_t NeighborList::bytes() const {
-  return offsets.capacity() * 4 + neighbors.capacity() * 4 + partner_id.capacity() * 4 +
-         tangential.capacity() * sizeof(Vec3) + built_at.capacity() * sizeof(Vec3);
+namespace {
+
+template <class T>
+std::size_t capacity_bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
 }
 
-namespace {
+// Sizes `v` to `count`, growing it by an eighth when short rather than doubling
+// as resize would: the arrays are reused from rebuild to rebuild and change
+// little between builds. Their old contents are not kept.
+template <class T>
+void size_for_reuse(std::vector<T>& v, std::size_t count) {
+  if (count > v.capacity()) {
+    v.clear();
+    v.reserve(count + count / 8);
+  }
+  v.resize(count);
+}
 
 // Calls visit(j) for every candidate j near particle i, in a fixed order.
 template <class Visit>
@@ -28,9 +40,46 @@ void for_each_candidate(const CellGrid& grid, Vec3 r, Visit&& visit) {
 
 }  // namespace
 
+std::size_t NeighborList::bytes() const {
+  return capacity_bytes(offsets) + capacity_bytes(neighbors) + capacity_bytes(tangential) + capacity_bytes(built_at);
+}
+
+std::size_t SpringCarry::bytes() const {
+  return capacity_bytes(offsets) + capacity_bytes(partner) + capacity_bytes(spring);
+}
+
+void collect_springs(const NeighborList& list, SpringCarry& carry) {
+  if (list.offsets.empty()) {
+    carry.offsets.clear();
+    return;
+  }
+  const std::size_t n = list.offsets.size() - 1;
+  const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+  carry.offsets.assign(n + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < sn; ++i) {
+    std::uint32_t live = 0;
+    for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) live += norm2(list.tangential[k]) != 0;
+    carry.offsets[i + 1] = live;
+  }
+  for (std::size_t i = 0; i < n; ++i) carry.offsets[i + 1] += carry.offsets[i];
+  size_for_reuse(carry.partner, carry.offsets[n]);
+  size_for_reuse(carry.spring, carry.offsets[n]);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < sn; ++i) {
+    std::uint32_t c = carry.offsets[i];
+    for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k)
+      if (norm2(list.tangential[k]) != 0) {
+        carry.partner[c] = list.neighbors[k];
+        carry.spring[c] = list.tangential[k];
+        ++c;
+      }
+  }
+}
+
 void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, std::span<const double> radius,
-                         std::span<const std::uint32_t> ids, double skin, std::span<const std::uint32_t> old_index,
-                         const NeighborList& previous, NeighborList& list) {
+                         double skin, std::span<const std::uint32_t> old_index, const SpringCarry& carry,
+                         NeighborList& list) {
   const std::size_t n = positions.size();
   const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
   list.skin = skin;
@@ -51,42 +100,31 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
   for (std::size_t i = 0; i < n; ++i) list.offsets[i + 1] += list.offsets[i];
   if (list.offsets[n] > 0xFFFFFFF0u) throw std::runtime_error("neighbor list too large");
   const std::size_t entries = list.offsets[n];
-  // Grown by an eighth when short, not doubled as resize would: the arrays are
-  // reused from rebuild to rebuild (rebuild_policy.hpp) and the list changes
-  // little between builds.
-  if (entries > list.tangential.capacity()) {
-    const std::size_t room = entries + entries / 8;
-    list.neighbors.reserve(room);
-    list.partner_id.reserve(room);
-    list.tangential.reserve(room);
-  }
-  list.neighbors.resize(entries);
-  list.partner_id.resize(entries);
-  list.tangential.resize(entries);
+  size_for_reuse(list.neighbors, entries);
+  size_for_reuse(list.tangential, entries);
 
-  const bool has_history = previous.offsets.size() == n + 1 && !previous.partner_id.empty();
+  const bool has_history = carry.offsets.size() == n + 1;
+  auto old_of = [&](std::uint32_t j) { return old_index.empty() ? j : old_index[j]; };
 #pragma omp parallel for schedule(dynamic, 1024)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
-    std::uint32_t k = list.offsets[i];
+    const std::uint32_t begin = list.offsets[i], end = list.offsets[i + 1];
+    std::uint32_t k = begin;
     for_each_candidate(grid, positions[i], [&](std::uint32_t j) {
       if (!is_neighbor(i, j)) return;
       list.neighbors[k] = j;
-      list.partner_id[k] = ids[j];
       list.tangential[k] = Vec3{};
       ++k;
     });
     if (!has_history) continue;
-    // Carry each live spring over by the partner's stable id.
-    const std::uint32_t old_i = old_index.empty() ? static_cast<std::uint32_t>(i) : old_index[i];
-    for (std::uint32_t p = previous.offsets[old_i]; p < previous.offsets[old_i + 1]; ++p) {
-      const Vec3 spring = previous.tangential[p];
-      if (norm2(spring) == 0) continue;
-      for (std::uint32_t q = list.offsets[i]; q < list.offsets[i + 1]; ++q)
-        if (list.partner_id[q] == previous.partner_id[p]) {
-          list.tangential[q] = spring;
+    // Each live spring goes to the entry of the same partner (a pair listed
+    // then and out of reach now loses its spring, as it would have opened).
+    const std::uint32_t old_i = old_of(static_cast<std::uint32_t>(i));
+    for (std::uint32_t p = carry.offsets[old_i]; p < carry.offsets[old_i + 1]; ++p)
+      for (std::uint32_t q = begin; q < end; ++q)
+        if (old_of(list.neighbors[q]) == carry.partner[p]) {
+          list.tangential[q] = carry.spring[p];
           break;
         }
-    }
   }
   list.built_at.assign(positions.begin(), positions.end());
 }

@@ -13,7 +13,7 @@ void ParticleStore::resize(std::size_t n) {
   angular_velocity.resize(n);
   force.resize(n);
   torque.resize(n);
-  wall_slots.resize(n * kWallSlots);
+  wall_slots.resize(n);
 }
 
 namespace {
@@ -43,7 +43,7 @@ void ParticleStore::apply_permutation(std::span<const std::uint32_t> order) {
   permute(angular_velocity, order);
   permute(force, order);
   permute(torque, order);
-  permute(wall_slots, order, kWallSlots);
+  permute(wall_slots, order);
 }
 
 std::size_t ParticleStore::bytes() const {

@@ -16,11 +16,14 @@ namespace blendem {
 // each tagged with the wall shape it belongs to; a particle touches at most a
 // handful of wall shapes at once (a corner has three).
 inline constexpr int kWallSlots = 4;
-inline constexpr std::int32_t kNoShape = -1;
+inline constexpr std::int16_t kNoShape = -1;
+inline constexpr std::size_t kMaxWallShapes = 32767;  // what a slot's tag holds
 
-struct WallContactSlot {
-  std::int32_t shape = kNoShape;  // global shape index, or kNoShape when free
-  Vec3 tangential_displacement;   // m
+// One particle's slots: the tags packed apart from the springs (104 bytes, not
+// the 128 of four tagged springs each padded to 32).
+struct WallSlots {
+  std::int16_t shape[kWallSlots] = {kNoShape, kNoShape, kNoShape, kNoShape};  // global shape index, or kNoShape
+  Vec3 spring[kWallSlots];                                                    // m, tangential displacement
 };
 
 struct ParticleStore {
@@ -34,7 +37,7 @@ struct ParticleStore {
   std::vector<Vec3> angular_velocity; // rad/s
   std::vector<Vec3> force;            // N, of the last force evaluation
   std::vector<Vec3> torque;           // N·m, of the last force evaluation
-  std::vector<WallContactSlot> wall_slots;  // kWallSlots per particle
+  std::vector<WallSlots> wall_slots;
 
   std::size_t size() const { return id.size(); }
   void resize(std::size_t n);

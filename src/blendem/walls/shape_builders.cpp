@@ -1,6 +1,9 @@
 #include "blendem/walls/shape_builders.hpp"
 
 #include <stdexcept>
+#include <string>
+
+#include "blendem/particles/particle_store.hpp"
 
 namespace blendem {
 namespace {
@@ -27,6 +30,8 @@ std::vector<Shape> box_interior(Vec3 lo, Vec3 hi) {
 
 unsigned add_body(Model& model, std::string name, const std::vector<Shape>& shapes, Vec3 bounds_min,
                   Vec3 bounds_max) {
+  if (model.shapes.size() + shapes.size() > kMaxWallShapes)
+    throw std::invalid_argument("more than " + std::to_string(kMaxWallShapes) + " wall shapes");
   Body body;
   body.name = std::move(name);
   body.first_shape = static_cast<unsigned>(model.shapes.size());
