@@ -24,7 +24,7 @@ struct Outcome {
 };
 
 Outcome run(const std::string& args) {
-  const std::string errfile = (fs::temp_directory_path() / "blendem_cli_stderr.txt").string();
+  const std::string errfile = (fs::temp_directory_path() / ("blendem_cli_stderr_" + std::to_string(::getpid()) + ".txt")).string();
   const std::string cmd = kExe + " " + args + " >/dev/null 2>" + errfile;
   const int status = std::system(cmd.c_str());
   Outcome o;

@@ -25,7 +25,8 @@ const std::string kReference = BLENDEM_SOURCE_DIR "/cases/reference.toml";
 std::string last_stderr;  // of the last run()
 
 int run(const std::string& args, const std::string& env = "") {
-  const std::string errfile = (fs::temp_directory_path() / "blendem_restart_stderr.txt").string();
+  const std::string errfile =
+      (fs::temp_directory_path() / ("blendem_restart_stderr_" + std::to_string(::getpid()) + ".txt")).string();
   const std::string cmd = env + " " + kExe + " " + args + " >/dev/null 2>" + errfile;
   const int status = std::system(cmd.c_str());
   std::ifstream in(errfile);

@@ -1,6 +1,7 @@
 #include "blendem/io/case_file.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -13,7 +14,9 @@ namespace blendem {
 namespace {
 
 std::string write_case(const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / "blendem_case_test.toml";
+  // One name per process: ctest -j runs the tests of this file side by side.
+  const auto path =
+      std::filesystem::temp_directory_path() / ("blendem_case_test_" + std::to_string(::getpid()) + ".toml");
   std::ofstream(path) << text;
   return path.string();
 }
