@@ -25,18 +25,27 @@ void size_for_reuse(std::vector<T>& v, std::size_t count) {
   v.resize(count);
 }
 
-// Calls visit(j) for every candidate j near particle i, in a fixed order.
+// Calls visit(j) for every candidate j near particle i, in a fixed order: the
+// 3 × 3 × 3 cells around its own, x fastest. The three cells of an x row are
+// consecutive, and so are their particles: one run each, nine in all.
 template <class Visit>
 void for_each_candidate(const CellGrid& grid, Vec3 r, Visit&& visit) {
   int cx, cy, cz;
   grid.cell_coords(r, cx, cy, cz);
+  const int x0 = std::max(0, cx - 1), x1 = std::min(grid.nx - 1, cx + 1);
   for (int z = std::max(0, cz - 1); z <= std::min(grid.nz - 1, cz + 1); ++z)
-    for (int y = std::max(0, cy - 1); y <= std::min(grid.ny - 1, cy + 1); ++y)
-      for (int x = std::max(0, cx - 1); x <= std::min(grid.nx - 1, cx + 1); ++x) {
-        const std::size_t c = (static_cast<std::size_t>(z) * grid.ny + y) * grid.nx + x;
-        for (std::uint32_t k = grid.cell_start[c]; k < grid.cell_start[c + 1]; ++k) visit(grid.particles[k]);
-      }
+    for (int y = std::max(0, cy - 1); y <= std::min(grid.ny - 1, cy + 1); ++y) {
+      const std::size_t row = (static_cast<std::size_t>(z) * grid.ny + y) * grid.nx;
+      const std::uint32_t end = grid.cell_start[row + x1 + 1];
+      for (std::uint32_t k = grid.cell_start[row + x0]; k < end; ++k) visit(grid.particles[k]);
+    }
 }
+
+// A row is gathered here before it is copied into the list, so that every
+// candidate is written and the accepted ones kept by advancing the count: no
+// branch on the distance test, and no write beyond the row's end in the list,
+// whose next row another thread may be writing.
+constexpr std::uint32_t kRowBuffer = 512;
 
 }  // namespace
 
@@ -108,13 +117,22 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
 #pragma omp parallel for schedule(dynamic, 1024)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     const std::uint32_t begin = list.offsets[i], end = list.offsets[i + 1];
-    std::uint32_t k = begin;
-    for_each_candidate(grid, positions[i], [&](std::uint32_t j) {
-      if (!is_neighbor(i, j)) return;
-      list.neighbors[k] = j;
-      list.tangential[k] = Vec3{};
-      ++k;
-    });
+    if (end - begin < kRowBuffer) {
+      std::uint32_t row[kRowBuffer];
+      std::uint32_t k = 0;
+      for_each_candidate(grid, positions[i], [&](std::uint32_t j) {
+        row[k] = j;
+        k += is_neighbor(i, j);
+        k = std::min(k, kRowBuffer - 1);  // never reached: the count pass bounds k by end - begin
+      });
+      std::copy(row, row + (end - begin), list.neighbors.begin() + begin);
+    } else {
+      std::uint32_t k = begin;
+      for_each_candidate(grid, positions[i], [&](std::uint32_t j) {
+        if (is_neighbor(i, j)) list.neighbors[k++] = j;
+      });
+    }
+    std::fill(list.tangential.begin() + begin, list.tangential.begin() + end, Vec3{});
     if (!has_history) continue;
     // Each live spring goes to the entry of the same partner (a pair listed
     // then and out of reach now loses its spring, as it would have opened).
