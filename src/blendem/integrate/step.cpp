@@ -30,21 +30,29 @@ ParticleView view_of(ParticleStore& p) {
 std::ptrdiff_t blocks_of(std::size_t n) { return static_cast<std::ptrdiff_t>(reduce_block_count(n)); }
 
 // The opening half kick and the drift: v += (dt/2)·a, ω += (dt/2)·α, x += dt·v.
-void kick_and_drift(const Model& model, State& state) {
+// Returns the largest displacement since the list was built (INFINITY when
+// there is no list for these particles), measured while the positions are at
+// hand rather than in a pass of its own.
+double kick_and_drift(const Model& model, State& state) {
   ParticleStore& p = state.particles;
   const double half = 0.5 * model.time_step;
   const double dt = model.time_step;
   const Vec3 g = model.gravity;
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
+  const std::vector<Vec3>& built = state.neighbors.built_at;
+  const bool listed = built.size() == n;
+  double worst2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : worst2)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
     for (std::size_t i = b * kReduceBlock; i < end; ++i) {
       p.velocity[i] += half * (p.inv_mass[i] * p.force[i] + g);
       p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
       p.position[i] += dt * p.velocity[i];
+      if (listed) worst2 = std::max(worst2, norm2(p.position[i] - built[i]));
     }
   }
+  return listed ? std::sqrt(worst2) : INFINITY;
 }
 
 void update_poses(const Model& model, State& state) {
@@ -420,7 +428,7 @@ void initialize(const Model& model, State& state) {
   {
     PhaseTimer t{state.timers, kPhaseNeighbor};
     maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
-                       model.neighbor.resort_every, state.rebuilds, true);
+                       model.neighbor.resort_every, state.rebuilds, INFINITY);
     if (model.neighbor.wall_cull) measure_wall_clearance(model, state);
   }
   compute_forces(model, state);
@@ -431,9 +439,10 @@ void initialize(const Model& model, State& state) {
 
 void step(const Model& model, State& state) {
   if (!state.initialized) initialize(model, state);
+  double moved;
   {
     PhaseTimer t{state.timers, kPhaseIntegrate};
-    kick_and_drift(model, state);
+    moved = kick_and_drift(model, state);
   }
   ++state.step;
   state.time = static_cast<double>(state.step) * model.time_step;
@@ -442,7 +451,7 @@ void step(const Model& model, State& state) {
     PhaseTimer t{state.timers, kPhaseNeighbor};
     const RebuildOutcome rebuilt =
         maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
-                           model.neighbor.resort_every, state.rebuilds, false);
+                           model.neighbor.resort_every, state.rebuilds, moved);
     if (rebuilt.rebuilt && model.neighbor.wall_cull) measure_wall_clearance(model, state);
   }
   compute_forces(model, state);

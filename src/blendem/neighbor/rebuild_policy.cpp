@@ -5,9 +5,9 @@
 namespace blendem {
 
 RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, SpringCarry& carry,
-                                  double skin, unsigned resort_every, std::uint64_t& rebuild_count, bool force) {
+                                  double skin, unsigned resort_every, std::uint64_t& rebuild_count, double moved) {
   RebuildOutcome outcome;
-  if (!force && max_displacement_since_build(list, particles.position) <= 0.5 * skin) return outcome;
+  if (moved <= 0.5 * skin && list.built_at.size() == particles.size()) return outcome;
   outcome.rebuilt = true;
   grid.assign(particles.position);
   std::vector<std::uint32_t> old_index;

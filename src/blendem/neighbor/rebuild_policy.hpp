@@ -16,10 +16,12 @@ struct RebuildOutcome {
   bool resorted = false;
 };
 
-// Rebuilds `list` in place if needed (or if `force` is set), its live springs
-// carried over through `carry`. `rebuild_count` counts the rebuilds so far and
-// decides the re-sorts.
+// Rebuilds `list` in place if needed, its live springs carried over through
+// `carry`: when some particle has moved more than skin/2 since the build
+// (`moved`, the largest displacement: the drift measures it as it moves the
+// particles; INFINITY forces a rebuild). `rebuild_count` counts the rebuilds
+// so far and decides the re-sorts.
 RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, SpringCarry& carry,
-                                  double skin, unsigned resort_every, std::uint64_t& rebuild_count, bool force);
+                                  double skin, unsigned resort_every, std::uint64_t& rebuild_count, double moved);
 
 }  // namespace blendem

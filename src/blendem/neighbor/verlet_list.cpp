@@ -147,13 +147,4 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
   list.built_at.assign(positions.begin(), positions.end());
 }
 
-double max_displacement_since_build(const NeighborList& list, std::span<const Vec3> positions) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(positions.size());
-  if (list.built_at.size() != positions.size()) return INFINITY;
-  double worst2 = 0;
-#pragma omp parallel for reduction(max : worst2) schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) worst2 = std::max(worst2, norm2(positions[i] - list.built_at[i]));
-  return std::sqrt(worst2);
-}
-
 }  // namespace blendem

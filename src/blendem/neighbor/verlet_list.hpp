@@ -49,7 +49,4 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
                          double skin, std::span<const std::uint32_t> old_index, const SpringCarry& carry,
                          NeighborList& list);
 
-// Largest displacement since the list was built, m.
-double max_displacement_since_build(const NeighborList& list, std::span<const Vec3> positions);
-
 }  // namespace blendem
