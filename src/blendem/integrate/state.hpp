@@ -83,11 +83,12 @@ struct State {
   bool nominal_masses = true;  // every particle has its material's mass (η precomputed)
 
   // Wall culling (not checkpointed: rebuilt from the list's build positions on
-  // resume): each bead's clearance from each body at the last build,
-  // min over the body's shapes of φ − R [i * body count + k], each body's angle
-  // then, and the slack of its grids (√3 · spacing: the interpolant between
-  // stored bricks and the constant free tiles).
-  std::vector<float> wall_clearance;
+  // resume): for each bead and body [i * body count + k], the turn of the body
+  // since the last build within which the bead stays out of its reach
+  // (measure_cull_budget in step.cpp); each body's angle then, and the
+  // slack of its grids (√3 · spacing: the interpolant between stored bricks and
+  // the constant free tiles).
+  std::vector<float> cull_budget;
   std::vector<double> cull_angle, cull_slack;
   // 1 where the bead was culled from the body in the last force evaluation
   // [i * body count + k]: its wall slots were freed then and nothing has
@@ -104,7 +105,7 @@ struct State {
 inline std::size_t state_bytes(const State& s) {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return s.particles.bytes() + s.neighbors.bytes() + s.spring_carry.bytes() + s.grid.bytes() + held(s.poses) +
-         held(s.loads) + held(s.wall_clearance) + held(s.cull_angle) + held(s.cull_slack) + held(s.culled_last) +
+         held(s.loads) + held(s.cull_budget) + held(s.cull_angle) + held(s.cull_slack) + held(s.culled_last) +
          held(s.block_diagnostics) + held(s.block_loads);
 }
 

@@ -151,14 +151,24 @@ void pair_forces(const Model& model, State& state) {
 // trilinear interpolant of a distance field's nodes.
 constexpr double kFieldLipschitz = 1.7320508075688772;
 
-// Each bead's clearance from each body, at the positions and poses of now (a
-// list build, or a resume). A bead that has moved less than skin/2 since (the
-// rebuild rule) and a body turned by Δθ since cannot be closer to the body than
-// clearance − √3·(skin/2 + Δθ·ρ) − slack, ρ the bead's distance from the axis.
-void measure_wall_clearance(const Model& model, State& state) {
+// The margin a bead's clearance from body k must exceed at the list's build to
+// be out of reach now, the body unturned: it has moved less than skin/2 since
+// (the rebuild rule), and the field is √3-Lipschitz (plus the grids' slack).
+double cull_margin(const Model& model, const State& state, std::size_t k) {
+  return kFieldLipschitz * 0.5 * model.neighbor.skin + state.cull_slack[k] + 1e-9;
+}
+
+// For each bead and body, at the positions and poses of now (a list build, or
+// a resume): the turn of the body, in radians from its angle now, within
+// which the bead stays out of its reach. In the body's frame a bead moves by
+// at most skin/2 + Δθ·ρ (ρ its distance from the axis now), which brings it
+// at most √3 times closer to the body; so the budget is
+// (clearance − margin) / (√3·ρ): +∞ for a body that does not turn, −1 for a
+// bead within reach already.
+void measure_cull_budget(const Model& model, State& state) {
   const ParticleStore& p = state.particles;
   const std::size_t n = p.size(), bodies = model.bodies.size();
-  state.wall_clearance.resize(n * bodies);
+  state.cull_budget.resize(n * bodies);
   state.culled_last.assign(n * bodies, 0);
   state.cull_angle.resize(bodies);
   for (std::size_t k = 0; k < bodies; ++k) state.cull_angle[k] = model.bodies[k].motion.angle_at(state.time);
@@ -174,8 +184,17 @@ void measure_wall_clearance(const Model& model, State& state) {
       double phi = 1e30;
       for (unsigned s = body.first_shape; s < body.first_shape + body.shape_count; ++s)
         phi = std::min(phi, sample_shape(model.shapes[s], model.grids.data(), r_body).distance);
-      // Rounded down, so that the float never overstates the clearance.
-      state.wall_clearance[i * bodies + k] = std::nextafter(static_cast<float>(phi - p.radius[i]), -1e30f);
+      const double spare = phi - p.radius[i] - cull_margin(model, state, k);
+      double budget = INFINITY;
+      if (!(spare > 0)) {
+        budget = -1;
+      } else if (body.motion.enabled) {
+        const Vec3 d = r - body.motion.axis_point;
+        const double rho = norm(d - dot(d, body.motion.axis) * body.motion.axis);
+        if (rho > 0) budget = spare / (kFieldLipschitz * rho);
+      }
+      // Rounded down, so that the float never overstates it.
+      state.cull_budget[i * bodies + k] = std::nextafter(static_cast<float>(budget), -INFINITY);
     }
   }
 }
@@ -198,15 +217,11 @@ void wall_forces(const Model& model, State& state) {
   const std::size_t n = p.size();
   const std::size_t bodies = model.bodies.size();
   const double dt = model.time_step;
-  // Per body: the clearance a bead needs at the last build to be out of reach
-  // now, before the term of the body's turn, which grows with the bead's
-  // distance from the axis (the radius of the arc it sweeps in the body frame).
-  double margin[64], turned[64];
-  const bool cull = model.neighbor.wall_cull && bodies <= 64 && state.wall_clearance.size() == n * bodies;
-  for (std::size_t k = 0; cull && k < bodies; ++k) {
+  // Per body, its turn since the last build, against each bead's budget.
+  double turned[64];
+  const bool cull = model.neighbor.wall_cull && bodies <= 64 && state.cull_budget.size() == n * bodies;
+  for (std::size_t k = 0; cull && k < bodies; ++k)
     turned[k] = std::fabs(model.bodies[k].motion.angle_at(state.time) - state.cull_angle[k]);
-    margin[k] = kFieldLipschitz * 0.5 * model.neighbor.skin + state.cull_slack[k] + 1e-9;
-  }
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     BlockDiagnostics& diag = state.block_diagnostics[b];
@@ -217,13 +232,7 @@ void wall_forces(const Model& model, State& state) {
       WallTerms t;
       for (std::size_t k = 0; k < bodies; ++k) {
         const Body& body = model.bodies[k];
-        double needed = cull ? margin[k] : 0;
-        if (cull && turned[k] > 0) {
-          const Vec3 d = p.position[i] - body.motion.axis_point;
-          const double rho = norm(d - dot(d, body.motion.axis) * body.motion.axis);
-          needed += kFieldLipschitz * turned[k] * rho;
-        }
-        if (cull && state.wall_clearance[i * bodies + k] > needed) {
+        if (cull && turned[k] < state.cull_budget[i * bodies + k]) {
           // Out of reach: exactly what sampling would find (no contact, no history).
           std::uint8_t& was_culled = state.culled_last[i * bodies + k];
           for (unsigned s = body.first_shape; !was_culled && s < body.first_shape + body.shape_count; ++s)
@@ -414,7 +423,7 @@ void prepare(const Model& model, State& state) {
 
 void resume(const Model& model, State& state) {
   prepare(model, state);
-  if (model.neighbor.wall_cull) measure_wall_clearance(model, state);
+  if (model.neighbor.wall_cull) measure_cull_budget(model, state);
   if (state.loads.size() != model.bodies.size())
     throw std::invalid_argument("the checkpoint has " + std::to_string(state.loads.size()) + " bodies, the case " +
                                 std::to_string(model.bodies.size()));
@@ -429,7 +438,7 @@ void initialize(const Model& model, State& state) {
     PhaseTimer t{state.timers, kPhaseNeighbor};
     maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
                        model.neighbor.resort_every, state.rebuilds, INFINITY);
-    if (model.neighbor.wall_cull) measure_wall_clearance(model, state);
+    if (model.neighbor.wall_cull) measure_cull_budget(model, state);
   }
   compute_forces(model, state);
   scan_velocities(state);
@@ -452,7 +461,7 @@ void step(const Model& model, State& state) {
     const RebuildOutcome rebuilt =
         maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
                            model.neighbor.resort_every, state.rebuilds, moved);
-    if (rebuilt.rebuilt && model.neighbor.wall_cull) measure_wall_clearance(model, state);
+    if (rebuilt.rebuilt && model.neighbor.wall_cull) measure_cull_budget(model, state);
   }
   compute_forces(model, state);
   {
