@@ -85,6 +85,10 @@ int bench_command(const BenchOptions& options) {
   State& state = bed.state;
   if (options.from_run.empty()) initialize(model, state);
   for (int s = 0; s < 10; ++s) step(model, state);  // warm the caches and the list
+  // A rebuild with the springs live, so that the spring carry holds its
+  // working size when the bytes are counted: a bed at rest may not rebuild in
+  // the timed steps.
+  rebuild_neighbors(model, state);
   state.timers = PhaseTimers{};
   const std::uint64_t rebuilds_before = state.rebuilds;
   const auto start = std::chrono::steady_clock::now();

@@ -432,14 +432,16 @@ void resume(const Model& model, State& state) {
   state.initialized = true;
 }
 
+void rebuild_neighbors(const Model& model, State& state) {
+  PhaseTimer t{state.timers, kPhaseNeighbor};
+  maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
+                     model.neighbor.resort_every, state.rebuilds, INFINITY);
+  if (model.neighbor.wall_cull) measure_cull_budget(model, state);
+}
+
 void initialize(const Model& model, State& state) {
   prepare(model, state);
-  {
-    PhaseTimer t{state.timers, kPhaseNeighbor};
-    maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
-                       model.neighbor.resort_every, state.rebuilds, INFINITY);
-    if (model.neighbor.wall_cull) measure_cull_budget(model, state);
-  }
+  rebuild_neighbors(model, state);
   compute_forces(model, state);
   scan_velocities(state);
   gather_diagnostics(model, state);

@@ -27,6 +27,11 @@ void resume(const Model& model, State& state);
 // half kick, drift, (rebuild), forces, half kick, checks.
 void step(const Model& model, State& state);
 
+// Rebuilds the neighbor list now, carrying its springs over, with what depends
+// on it (the walls' cull budgets). `bench` uses it so that the spring carry has
+// its working size when the memory is counted.
+void rebuild_neighbors(const Model& model, State& state);
+
 // The force evaluation alone (pairs then walls) at the current positions.
 void compute_forces(const Model& model, State& state);
 
