@@ -2,7 +2,8 @@
 // The particles, one contiguous array per property (structure of arrays).
 //
 // Array indices change when the particles are re-sorted for locality; `id` does
-// not. Outputs, checkpoints and contact histories refer to particles by id.
+// not. Outputs and checkpoints refer to particles by id; the neighbor list's
+// springs follow a re-sort through its map of old indices (rebuild_policy.cpp).
 // Every array is permuted together by `apply_permutation`.
 #include <cstdint>
 #include <span>
