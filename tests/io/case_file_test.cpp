@@ -83,6 +83,26 @@ count = 1
 
 // A case stays in terms of its original beads; the model gets the coarse ones
 // (docs/COARSE_GRAIN.md), and the analysis keeps the original cell volume.
+// reference.toml: the mixer's walls default to the material's wall law (they
+// once took the built-in 0.9 and 0.3 whatever the material said).
+TEST(CaseFile, MixerWallsTakeTheMaterialsWallLawUnlessTheMixerGivesOne) {
+  const std::string material = "[material]\nwall_restitution = 0.7\nwall_friction = 0.2\n[particles]\ncount = 10\n";
+  CaseLoadOptions options;
+  options.bake = false;
+  const Case c = load_case_text(material + "[mixer]\ntype = \"ribbon_mixer\"\n", "mixer.toml", options);
+  ASSERT_EQ(c.model.bodies.size(), 2u);
+  for (const Body& b : c.model.bodies) {
+    EXPECT_DOUBLE_EQ(b.restitution, 0.7) << b.name;
+    EXPECT_DOUBLE_EQ(b.friction, 0.2) << b.name;
+  }
+  const Case own = load_case_text(material + "[mixer]\ntype = \"ribbon_mixer\"\nwall_friction = 0.4\n", "mixer.toml",
+                                  options);
+  for (const Body& b : own.model.bodies) {
+    EXPECT_DOUBLE_EQ(b.restitution, 0.7) << b.name;
+    EXPECT_DOUBLE_EQ(b.friction, 0.4) << b.name;
+  }
+}
+
 TEST(CaseFile, CoarseGrainTurnsTheOriginalBeadsIntoCoarseOnes) {
   const std::string text = R"(
 coarse_grain = 2

@@ -107,8 +107,10 @@ RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, s
   blade.shape = model.bodies[blade.body].first_shape;
   model.bodies[casing.body].is_container = true;
   casing.container_given = true;
-  const double e = t.number("wall_restitution", model.bodies[casing.body].restitution, kRestitution);
-  const double mu = t.number("wall_friction", model.bodies[casing.body].friction, non_negative());
+  // Both bodies take the material's wall law unless the mixer gives its own.
+  const Material& material = model.materials.materials.front();
+  const double e = t.number("wall_restitution", material.wall_restitution, kRestitution);
+  const double mu = t.number("wall_friction", material.wall_friction, non_negative());
   for (unsigned b : {casing.body, blade.body}) {
     model.bodies[b].restitution = e;
     model.bodies[b].friction = mu;
