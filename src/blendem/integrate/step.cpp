@@ -432,12 +432,17 @@ void resume(const Model& model, State& state) {
   state.initialized = true;
 }
 
-void rebuild_neighbors(const Model& model, State& state) {
+// The list, rebuilt when `moved` (the largest displacement since its build)
+// asks for it, and the walls' cull budgets, which are measured at each build.
+void keep_neighbors(const Model& model, State& state, double moved) {
   PhaseTimer t{state.timers, kPhaseNeighbor};
-  maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
-                     model.neighbor.resort_every, state.rebuilds, INFINITY);
-  if (model.neighbor.wall_cull) measure_cull_budget(model, state);
+  const RebuildOutcome rebuilt =
+      maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
+                         model.neighbor.resort_every, state.rebuilds, moved);
+  if (rebuilt.rebuilt && model.neighbor.wall_cull) measure_cull_budget(model, state);
 }
+
+void rebuild_neighbors(const Model& model, State& state) { keep_neighbors(model, state, INFINITY); }
 
 void initialize(const Model& model, State& state) {
   prepare(model, state);
@@ -458,13 +463,7 @@ void step(const Model& model, State& state) {
   ++state.step;
   state.time = static_cast<double>(state.step) * model.time_step;
   update_poses(model, state);
-  {
-    PhaseTimer t{state.timers, kPhaseNeighbor};
-    const RebuildOutcome rebuilt =
-        maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
-                           model.neighbor.resort_every, state.rebuilds, moved);
-    if (rebuilt.rebuilt && model.neighbor.wall_cull) measure_cull_budget(model, state);
-  }
+  keep_neighbors(model, state, moved);
   compute_forces(model, state);
   {
     PhaseTimer t{state.timers, kPhaseIntegrate};

@@ -1,7 +1,6 @@
 #include "blendem/neighbor/verlet_list.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <stdexcept>
 
 namespace blendem {
