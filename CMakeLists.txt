@@ -29,7 +29,7 @@ add_compile_options(-Wall -Wextra -Wno-unknown-pragmas)
 # after a math call.
 add_compile_options(-fno-math-errno)
 # No fused multiply-add contraction: the SIMD clones of the pair kernel
-# (integrate/pair_batch.cpp) round as its scalar form does, so results do not
+# (integrate/pair_slice.cpp) round as its scalar form does, so results do not
 # depend on the CPU the binary runs on.
 add_compile_options(-ffp-contract=off)
 if(BLENDEM_NATIVE)
@@ -40,6 +40,12 @@ endif()
 file(GLOB_RECURSE BLENDEM_LIB_SOURCES CONFIGURE_DEPENDS src/blendem/*.cpp)
 list(FILTER BLENDEM_LIB_SOURCES EXCLUDE REGEX ".*/app/.*")
 add_library(blendem_lib STATIC ${BLENDEM_LIB_SOURCES})
+# The slice kernel's lane loop is vectorised only if GCC may evaluate the
+# divisions and square roots of a not-taken select (no FP traps are enabled
+# anywhere: results are unchanged) and if PRE does not move loads into its
+# latch (GCC 12 then gives up on if-conversion).
+set_source_files_properties(src/blendem/integrate/pair_slice.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-trapping-math;-fno-tree-pre")
 target_include_directories(blendem_lib PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(blendem_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus spdlog::spdlog
                                          nlohmann_json::nlohmann_json OpenVDB::openvdb PkgConfig::CAIRO)

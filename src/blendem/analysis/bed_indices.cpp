@@ -20,12 +20,11 @@ std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const
   // list, each pair once (integer counts: the same on any thread count).
   const NeighborList& list = state.neighbors;
   std::uint64_t contacts = 0, unlike0 = 0, unlike1 = 0, unlike2 = 0;
-  const std::ptrdiff_t rows =
-      static_cast<std::ptrdiff_t>(std::min(n, list.offsets.empty() ? 0 : list.offsets.size() - 1));
+  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(std::min(n, list.row_count()));
 #pragma omp parallel for schedule(static) reduction(+ : contacts, unlike0, unlike1, unlike2)
   for (std::ptrdiff_t i = 0; i < rows; ++i)
-    for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
-      const std::size_t j = list.neighbors[k];
+    for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
+      const std::size_t j = list.neighbors[list.slot(i, k)];
       if (j <= static_cast<std::size_t>(i)) continue;
       const double reach = p.radius[i] + p.radius[j];
       if (norm2(p.position[i] - p.position[j]) >= reach * reach) continue;

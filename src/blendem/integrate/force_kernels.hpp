@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "blendem/contact/contact_law.hpp"
+#include "blendem/neighbor/verlet_list.hpp"
 #include "blendem/core/host_device.hpp"
 #include "blendem/particles/particle_store.hpp"
 #include "blendem/walls/body.hpp"
@@ -36,9 +37,7 @@ struct PairTerms {
 // Sum of the contacts of particle i with its listed partners.
 // With `nominal_masses` every particle has its material's mass, and η comes
 // precomputed from the law.
-BLENDEM_HD inline PairTerms pair_forces_of(std::uint32_t i, const ParticleView& p,
-                                           const std::uint32_t* __restrict offsets,
-                                           const std::uint32_t* __restrict neighbors, Vec3* __restrict tangential,
+BLENDEM_HD inline PairTerms pair_forces_of(std::uint32_t i, const ParticleView& p, const ListView& list,
                                            const ContactLaw* __restrict pair_law, unsigned type_count,
                                            bool particle_damping_mass, bool nominal_masses, double dt) {
   PairTerms out;
@@ -46,14 +45,15 @@ BLENDEM_HD inline PairTerms pair_forces_of(std::uint32_t i, const ParticleView& 
   const double Ri = p.radius[i];
   const Vec3 vi = p.velocity[i];
   const Vec3 wi = p.angular_velocity[i];
-  for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-    const std::uint32_t j = neighbors[k];
+  for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
+    const std::size_t e = slot_of(list.slice_start, i, k);
+    const std::uint32_t j = list.neighbors[e];
     const Vec3 d = ri - p.position[j];
     const double Rj = p.radius[j];
     const double reach = Ri + Rj;
     const double dist2 = norm2(d);
     if (dist2 >= reach * reach) {
-      tangential[k] = Vec3{};  // the contact opened: forget its history
+      set_spring(list.springs, e, Vec3{});  // the contact opened: forget its history
       continue;
     }
     const double dist = std::sqrt(dist2);
@@ -68,7 +68,9 @@ BLENDEM_HD inline PairTerms pair_forces_of(std::uint32_t i, const ParticleView& 
     else
       g.damping = damping_coefficient(law, particle_damping_mass ? 0.5 * (1.0 / p.inv_mass[i] + 1.0 / p.inv_mass[j])
                                                                  : 1.0 / (p.inv_mass[i] + p.inv_mass[j]));
-    const ContactForce f = evaluate_contact(law, g, dt, tangential[k]);
+    Vec3 spring = spring_at(list.springs, e);
+    const ContactForce f = evaluate_contact(law, g, dt, spring);
+    set_spring(list.springs, e, spring);
     out.force += f.force;
     out.torque += cross(-Ri * n, f.tangential);
     ++out.contacts;

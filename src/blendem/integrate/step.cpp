@@ -6,7 +6,7 @@
 
 #include "blendem/core/reduce.hpp"
 #include "blendem/integrate/force_kernels.hpp"
-#include "blendem/integrate/pair_batch.hpp"
+#include "blendem/integrate/pair_slice.hpp"
 #include "blendem/neighbor/rebuild_policy.hpp"
 
 namespace blendem {
@@ -72,78 +72,56 @@ void note_pair_terms(BlockDiagnostics& diag, std::uint32_t i, std::uint32_t cont
 }
 
 // Row i through the scalar kernel.
-void pair_row_scalar(const PairBatchIn& in, const std::uint32_t* offsets, std::size_t i, BlockDiagnostics& diag) {
-  const PairTerms t = pair_forces_of(static_cast<std::uint32_t>(i), in.particles, offsets, in.neighbors, in.tangential,
-                                     in.laws, in.type_count, in.particle_damping_mass, in.nominal_masses, in.dt);
+void pair_row_scalar(const PairSliceIn& in, std::size_t i, BlockDiagnostics& diag) {
+  const PairTerms t = pair_forces_of(static_cast<std::uint32_t>(i), in.particles, in.list, in.laws, in.type_count,
+                                     in.particle_damping_mass, in.nominal_masses, in.dt);
   in.particles.force[i] = t.force;
   in.particles.torque[i] = t.torque;
   note_pair_terms(diag, static_cast<std::uint32_t>(i), t.contacts, t.max_overlap_fraction, t.max_overlap_partner);
 }
 
-// Rows [i, end) of one block in batches of whole rows (pair_batch.hpp); a row
-// longer than a batch goes through the scalar kernel, with the same result.
-void pair_forces_of_block(const PairBatchIn& in, const std::uint32_t* offsets, std::size_t i, std::size_t end,
-                          BlockDiagnostics& diag) {
-  alignas(64) std::uint32_t owner[kPairBatch];
-  alignas(64) PairBatchOut out;
+// Blocks are whole slices, so that each slice is one thread's.
+static_assert(kReduceBlock % kSliceRows == 0);
+
+// Rows [begin, end) of one block, slice by slice (pair_slice.hpp).
+void pair_forces_of_block(const PairSliceIn& in, std::size_t begin, std::size_t end, BlockDiagnostics& diag) {
+  alignas(64) SliceSums sums;
   const ParticleView& p = in.particles;
-  while (i < end) {
-    const std::uint32_t first = offsets[i];
-    std::size_t stop = i;
-    while (stop < end && offsets[stop + 1] - first <= kPairBatch) ++stop;
-    if (stop == i) {
-      pair_row_scalar(in, offsets, i++, diag);
-      continue;
+  for (std::size_t r0 = begin; r0 < end; r0 += kSliceRows) {
+    evaluate_pair_slice(in, static_cast<std::uint32_t>(r0 / kSliceRows), sums);
+    for (std::size_t l = 0; l < kSliceRows && r0 + l < end; ++l) {
+      const std::size_t r = r0 + l;
+      p.force[r] = Vec3{sums.fx[l], sums.fy[l], sums.fz[l]};
+      p.torque[r] = Vec3{sums.tx[l], sums.ty[l], sums.tz[l]};
+      note_pair_terms(diag, static_cast<std::uint32_t>(r), sums.contacts[l], sums.deepest[l], sums.partner[l]);
     }
-    for (std::size_t r = i; r < stop; ++r)
-      for (std::uint32_t k = offsets[r]; k < offsets[r + 1]; ++k) owner[k - first] = static_cast<std::uint32_t>(r);
-    evaluate_pair_batch(in, first, offsets[stop] - first, owner, out);
-    for (std::size_t r = i; r < stop; ++r) {
-      Vec3 force, torque;
-      std::uint32_t contacts = 0, partner = 0;
-      double deepest = 0;
-      for (std::uint32_t k = offsets[r]; k < offsets[r + 1]; ++k) {
-        const std::uint32_t e = k - first;
-        force += Vec3{out.fx[e], out.fy[e], out.fz[e]};
-        torque += Vec3{out.tx[e], out.ty[e], out.tz[e]};
-        contacts += out.fraction[e] >= 0;
-        const bool deeper = out.fraction[e] > deepest;  // selects, not a branch: deeper is unpredictable
-        deepest = deeper ? out.fraction[e] : deepest;
-        partner = deeper ? in.neighbors[k] : partner;
-      }
-      p.force[r] = force;
-      p.torque[r] = torque;
-      note_pair_terms(diag, static_cast<std::uint32_t>(r), contacts, deepest, partner);
-    }
-    i = stop;
   }
 }
 
 void pair_forces(const Model& model, State& state) {
   ParticleStore& p = state.particles;
-  NeighborList& list = state.neighbors;
-  PairBatchIn in;
+  PairSliceIn in;
   in.particles = view_of(p);
-  in.neighbors = list.neighbors.data();
-  in.tangential = list.tangential.data();
+  in.particle_count = static_cast<std::uint32_t>(p.size());
+  in.list = state.neighbors.view();
   in.laws = model.materials.pair_law.data();
   in.type_count = static_cast<unsigned>(model.materials.count());
   in.particle_damping_mass = model.materials.damping_mass == DampingMass::particle;
   in.nominal_masses = state.nominal_masses;
   in.clamp_normal = model.materials.clamp_normal;
   in.dt = model.time_step;
-  const bool batched = load_batch_laws(in) && pair_batch_vectorised();
+  const bool vectorised = load_slice_laws(in) && pair_slice_vectorised();
   const std::size_t n = p.size();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     BlockDiagnostics& diag = state.block_diagnostics[b];
     diag = BlockDiagnostics{};
     const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
-    if (batched) {
-      pair_forces_of_block(in, list.offsets.data(), b * kReduceBlock, end, diag);
+    if (vectorised) {
+      pair_forces_of_block(in, b * kReduceBlock, end, diag);
       continue;
     }
-    for (std::size_t i = b * kReduceBlock; i < end; ++i) pair_row_scalar(in, list.offsets.data(), i, diag);
+    for (std::size_t i = b * kReduceBlock; i < end; ++i) pair_row_scalar(in, i, diag);
   }
 }
 

@@ -117,14 +117,29 @@ void write_checkpoint(const std::string& path, const State& state, std::uint64_t
   w.put_array(slot_spring);
   const NeighborList& list = state.neighbors;
   w.put(list.skin);
-  w.put_array(list.offsets);
-  w.put_array(list.neighbors);
+  // In compressed rows, whatever the list's layout in memory: the format does
+  // not depend on the kernels' vector width.
+  const std::size_t rows = list.row_count();
+  std::vector<std::uint32_t> offsets, partner, partner_id;
+  std::vector<Vec3> springs;
+  if (!list.slice_start.empty()) {
+    offsets.assign(rows + 1, 0);
+    for (std::size_t i = 0; i < rows; ++i) offsets[i + 1] = offsets[i] + list.row_length[i];
+    partner.reserve(offsets[rows]), springs.reserve(offsets[rows]);
+    for (std::size_t i = 0; i < rows; ++i)
+      for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
+        partner.push_back(list.neighbors[list.slot(i, k)]);
+        springs.push_back(list.spring(list.slot(i, k)));
+      }
+  }
+  w.put_array(offsets);
+  w.put_array(partner);
   // The partners' stable ids: redundant with the indices, kept in the format
   // so that a reader can check the two against each other.
-  std::vector<std::uint32_t> partner_id(list.neighbors.size());
-  for (std::size_t k = 0; k < partner_id.size(); ++k) partner_id[k] = p.id[list.neighbors[k]];
+  partner_id.resize(partner.size());
+  for (std::size_t k = 0; k < partner_id.size(); ++k) partner_id[k] = p.id[partner[k]];
   w.put_array(partner_id);
-  w.put_array(list.tangential);
+  w.put_array(springs);
   w.put_array(list.built_at);
   w.put_array(state.loads);
   w.put(state.diagnostics.contacts);
@@ -214,12 +229,13 @@ void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& st
   }
   NeighborList& list = s.neighbors;
   r.get(list.skin);
-  r.get_array(list.offsets, n + 1);
-  r.get_array(list.neighbors);
-  const std::uint64_t entries = list.neighbors.size();
-  std::vector<std::uint32_t> partner_id;
+  std::vector<std::uint32_t> offsets, partner, partner_id;
+  std::vector<Vec3> springs;
+  r.get_array(offsets, n + 1);
+  r.get_array(partner);
+  const std::uint64_t entries = partner.size();
   r.get_array(partner_id, entries);
-  r.get_array(list.tangential, entries);
+  r.get_array(springs, entries);
   r.get_array(list.built_at, n);
   r.get_array(s.loads);
   r.get(s.diagnostics.contacts);
@@ -228,18 +244,19 @@ void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& st
   r.get(s.diagnostics.max_speed);
   if (!r.done()) throw InputError(path + ": corrupt checkpoint (trailing bytes)");
   // The checksum catches damage; these catch a file that is consistent but wrong.
-  if (list.offsets.front() != 0 || list.offsets.back() != entries)
-    throw InputError(path + ": corrupt checkpoint (neighbor list)");
+  if (offsets.front() != 0 || offsets.back() != entries) throw InputError(path + ": corrupt checkpoint (neighbor list)");
   for (std::size_t i = 0; i < n; ++i)
-    if (list.offsets[i] > list.offsets[i + 1]) throw InputError(path + ": corrupt checkpoint (neighbor list)");
-  for (std::size_t k = 0; k < entries; ++k)
-    if (list.neighbors[k] >= n || partner_id[k] != p.id[list.neighbors[k]])
-      throw InputError(path + ": corrupt checkpoint (neighbor index)");
+    if (offsets[i] > offsets[i + 1]) throw InputError(path + ": corrupt checkpoint (neighbor list)");
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k)
+      if (partner[k] >= n || partner[k] == i || partner_id[k] != p.id[partner[k]])
+        throw InputError(path + ": corrupt checkpoint (neighbor index)");
   std::vector<char> seen(n, 0);
   for (std::uint32_t id : p.id) {
     if (id >= n || seen[id]) throw InputError(path + ": corrupt checkpoint (particle ids)");
     seen[id] = 1;
   }
+  set_rows(offsets, partner, springs, list);
   state = std::move(s);
 }
 

@@ -49,25 +49,86 @@ constexpr std::uint32_t kRowBuffer = 512;
 }  // namespace
 
 std::size_t NeighborList::bytes() const {
-  return capacity_bytes(offsets) + capacity_bytes(neighbors) + capacity_bytes(tangential) + capacity_bytes(built_at);
+  return capacity_bytes(row_length) + capacity_bytes(slice_start) + capacity_bytes(neighbors) +
+         capacity_bytes(springs) + capacity_bytes(built_at);
 }
 
 std::size_t SpringCarry::bytes() const {
   return capacity_bytes(offsets) + capacity_bytes(partner) + capacity_bytes(spring);
 }
 
+namespace {
+
+// Sizes the slices for `list.row_length` (each as wide as its longest row) and
+// the slot arrays for them; the slots' contents are left to the caller.
+void lay_out_slices(NeighborList& list) {
+  const std::size_t n = list.row_length.size();
+  const std::size_t slices = (n + kSliceRows - 1) / kSliceRows;
+  list.slice_start.assign(slices + 1, 0);
+  std::uint64_t slots = 0, entries = 0;
+  for (std::size_t s = 0; s < slices; ++s) {
+    std::uint32_t width = 0;
+    for (std::size_t r = s * kSliceRows; r < std::min(n, (s + 1) * kSliceRows); ++r) {
+      width = std::max(width, list.row_length[r]);
+      entries += list.row_length[r];
+    }
+    slots += static_cast<std::uint64_t>(width) * kSliceRows;
+    if (slots > 0x7FFFFFF0u) throw std::runtime_error("neighbor list too large");
+    list.slice_start[s + 1] = static_cast<std::uint32_t>(slots);
+  }
+  list.entries = entries;
+  size_for_reuse(list.neighbors, slots);
+  size_for_reuse(list.springs, 3 * slots);
+}
+
+// Marks row i's slots from its length to its slice's width as padding (the row
+// itself as partner; rows past the end pad with the last particle) and zeroes
+// all its springs.
+void pad_row(NeighborList& list, std::size_t i) {
+  const std::size_t n = list.row_length.size(), s = i / kSliceRows;
+  const std::uint32_t width = (list.slice_start[s + 1] - list.slice_start[s]) / kSliceRows;
+  const std::uint32_t self = static_cast<std::uint32_t>(std::min(i, n - 1));
+  const std::uint32_t length = i < n ? list.row_length[i] : 0;
+  for (std::uint32_t k = length; k < width; ++k) list.neighbors[list.slot(i, k)] = self;
+  for (std::uint32_t k = 0; k < width; ++k) set_spring(list.springs.data(), list.slot(i, k), Vec3{});
+}
+
+// The rows past the last particle in the last slice, all padding.
+void pad_tail(NeighborList& list) {
+  const std::size_t n = list.row_length.size();
+  for (std::size_t i = n; i < (list.slice_start.size() - 1) * kSliceRows; ++i) pad_row(list, i);
+}
+
+}  // namespace
+
+void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint32_t> partner,
+              std::span<const Vec3> spring, NeighborList& list) {
+  const std::size_t n = offsets.empty() ? 0 : offsets.size() - 1;
+  list.row_length.resize(n);
+  for (std::size_t i = 0; i < n; ++i) list.row_length[i] = offsets[i + 1] - offsets[i];
+  lay_out_slices(list);
+  for (std::size_t i = 0; i < n; ++i) {
+    pad_row(list, i);
+    for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
+      list.neighbors[list.slot(i, k)] = partner[offsets[i] + k];
+      set_spring(list.springs.data(), list.slot(i, k), spring[offsets[i] + k]);
+    }
+  }
+  pad_tail(list);
+}
+
 void collect_springs(const NeighborList& list, SpringCarry& carry) {
-  if (list.offsets.empty()) {
+  if (list.slice_start.empty()) {
     carry.offsets.clear();
     return;
   }
-  const std::size_t n = list.offsets.size() - 1;
+  const std::size_t n = list.row_count();
   const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
   carry.offsets.assign(n + 1, 0);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     std::uint32_t live = 0;
-    for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) live += norm2(list.tangential[k]) != 0;
+    for (std::uint32_t k = 0; k < list.row_length[i]; ++k) live += norm2(list.spring(list.slot(i, k))) != 0;
     carry.offsets[i + 1] = live;
   }
   for (std::size_t i = 0; i < n; ++i) carry.offsets[i + 1] += carry.offsets[i];
@@ -76,12 +137,15 @@ void collect_springs(const NeighborList& list, SpringCarry& carry) {
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     std::uint32_t c = carry.offsets[i];
-    for (std::uint32_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k)
-      if (norm2(list.tangential[k]) != 0) {
-        carry.partner[c] = list.neighbors[k];
-        carry.spring[c] = list.tangential[k];
+    for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
+      const std::size_t e = list.slot(i, k);
+      const Vec3 s = list.spring(e);
+      if (norm2(s) != 0) {
+        carry.partner[c] = list.neighbors[e];
+        carry.spring[c] = s;
         ++c;
       }
+    }
   }
 }
 
@@ -91,7 +155,7 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
   const std::size_t n = positions.size();
   const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
   list.skin = skin;
-  list.offsets.assign(n + 1, 0);
+  list.row_length.resize(n);
 
   auto is_neighbor = [&](std::size_t i, std::size_t j) {
     if (i == j) return false;
@@ -103,46 +167,46 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     std::uint32_t count = 0;
     for_each_candidate(grid, positions[i], [&](std::uint32_t j) { count += is_neighbor(i, j); });
-    list.offsets[i + 1] = count;
+    list.row_length[i] = count;
   }
-  for (std::size_t i = 0; i < n; ++i) list.offsets[i + 1] += list.offsets[i];
-  if (list.offsets[n] > 0xFFFFFFF0u) throw std::runtime_error("neighbor list too large");
-  const std::size_t entries = list.offsets[n];
-  size_for_reuse(list.neighbors, entries);
-  size_for_reuse(list.tangential, entries);
+  lay_out_slices(list);
 
   const bool has_history = carry.offsets.size() == n + 1;
   auto old_of = [&](std::uint32_t j) { return old_index.empty() ? j : old_index[j]; };
+  // Chunks of whole slices, so that no two threads write into one slice's lines.
+  static_assert(1024 % kSliceRows == 0);
 #pragma omp parallel for schedule(dynamic, 1024)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
-    const std::uint32_t begin = list.offsets[i], end = list.offsets[i + 1];
-    if (end - begin < kRowBuffer) {
+    const std::uint32_t length = list.row_length[i];
+    pad_row(list, i);
+    std::uint32_t* const slots = list.neighbors.data() + list.slot(i, 0);
+    if (length < kRowBuffer) {
       std::uint32_t row[kRowBuffer];
       std::uint32_t k = 0;
       for_each_candidate(grid, positions[i], [&](std::uint32_t j) {
         row[k] = j;
         k += is_neighbor(i, j);
-        k = std::min(k, kRowBuffer - 1);  // never reached: the count pass bounds k by end - begin
+        k = std::min(k, kRowBuffer - 1);  // never reached: the count pass bounds k by the length
       });
-      std::copy(row, row + (end - begin), list.neighbors.begin() + begin);
+      for (std::uint32_t q = 0; q < length; ++q) slots[q * kSliceRows] = row[q];
     } else {
-      std::uint32_t k = begin;
+      std::uint32_t k = 0;
       for_each_candidate(grid, positions[i], [&](std::uint32_t j) {
-        if (is_neighbor(i, j)) list.neighbors[k++] = j;
+        if (is_neighbor(i, j)) slots[kSliceRows * k++] = j;
       });
     }
-    std::fill(list.tangential.begin() + begin, list.tangential.begin() + end, Vec3{});
     if (!has_history) continue;
     // Each live spring goes to the entry of the same partner (a pair listed
     // then and out of reach now loses its spring, as it would have opened).
     const std::uint32_t old_i = old_of(static_cast<std::uint32_t>(i));
     for (std::uint32_t p = carry.offsets[old_i]; p < carry.offsets[old_i + 1]; ++p)
-      for (std::uint32_t q = begin; q < end; ++q)
-        if (old_of(list.neighbors[q]) == carry.partner[p]) {
-          list.tangential[q] = carry.spring[p];
+      for (std::uint32_t q = 0; q < length; ++q)
+        if (old_of(slots[q * kSliceRows]) == carry.partner[p]) {
+          set_spring(list.springs.data(), list.slot(i, q), carry.spring[p]);
           break;
         }
   }
+  pad_tail(list);
   list.built_at.assign(positions.begin(), positions.end());
 }
 

@@ -1,31 +1,78 @@
 #pragma once
-// Full Verlet neighbor list with a skin, in compressed rows: particle i's
-// partners are neighbors[offsets[i] .. offsets[i+1]). Each pair appears in both
-// rows, so every particle sums its own contacts in a fixed order: the forces
-// are the same on any thread count, and no two threads write one particle.
+// Full Verlet neighbor list with a skin, in slices of kSliceRows consecutive
+// rows (particles). Within a slice the entries are stored column by column:
+// slot `slice_start[s] + k·kSliceRows + lane` is the k-th partner of row
+// s·kSliceRows + lane. So the pair kernel takes the k-th entries of a slice's
+// rows as one vector (one SIMD lane a row, one GPU thread a row later), each row
+// sums its own contacts in its own order, with no pass over per-entry results:
+// the forces are the same on any thread count, and no two threads write one
+// particle. A slice is as wide as its longest row; the shorter rows are padded
+// with slots whose partner is the row itself, which the kernels skip.
 //
-// Each entry carries the tangential spring of its contact. The two entries of
-// a pair hold exact negatives of each other, because both sides evaluate the
-// same expressions with the normal reversed.
+// Each entry carries the tangential spring of its contact, stored likewise by
+// component ([slice][k][x, y, z][lane]), so that a lane's three components are
+// three unit-stride vectors. The two entries of a pair hold exact negatives of
+// each other, because both sides evaluate the same expressions with the normal
+// reversed.
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "blendem/core/host_device.hpp"
 #include "blendem/core/vec3.hpp"
 #include "blendem/neighbor/cell_grid.hpp"
 
 namespace blendem {
 
-struct NeighborList {
-  std::vector<std::uint32_t> offsets;     // N + 1
-  std::vector<std::uint32_t> neighbors;   // partner's array index
-  std::vector<Vec3> tangential;           // m, tangential spring; zero when not in contact
-  std::vector<Vec3> built_at;             // positions when the list was built
-  double skin = 0;                        // m
+inline constexpr std::uint32_t kSliceRows = 16;
 
-  std::size_t entry_count() const { return neighbors.size(); }
+// Plain pointers into a list, what the kernels take.
+struct ListView {
+  const std::uint32_t* __restrict row_length;
+  const std::uint32_t* __restrict slice_start;
+  const std::uint32_t* __restrict neighbors;
+  double* __restrict springs;
+};
+
+BLENDEM_HD inline std::size_t slot_of(const std::uint32_t* slice_start, std::size_t row, std::uint32_t k) {
+  return slice_start[row / kSliceRows] + static_cast<std::size_t>(k) * kSliceRows + row % kSliceRows;
+}
+// Index of component c (0, 1, 2) of slot e's spring.
+BLENDEM_HD inline std::size_t spring_index(std::size_t e, unsigned c) {
+  const std::size_t lane = e % kSliceRows;
+  return 3 * (e - lane) + c * kSliceRows + lane;
+}
+BLENDEM_HD inline Vec3 spring_at(const double* springs, std::size_t e) {
+  return {springs[spring_index(e, 0)], springs[spring_index(e, 1)], springs[spring_index(e, 2)]};
+}
+BLENDEM_HD inline void set_spring(double* springs, std::size_t e, Vec3 s) {
+  springs[spring_index(e, 0)] = s.x, springs[spring_index(e, 1)] = s.y, springs[spring_index(e, 2)] = s.z;
+}
+
+struct NeighborList {
+  std::vector<std::uint32_t> row_length;   // N: entries of each row
+  std::vector<std::uint32_t> slice_start;  // slices + 1: first slot of each slice
+  std::vector<std::uint32_t> neighbors;    // per slot: partner's array index (padding: the row itself)
+  std::vector<double> springs;             // 3 per slot, m: tangential spring; zero when not in contact
+  std::vector<Vec3> built_at;              // positions when the list was built
+  double skin = 0;                         // m
+  std::size_t entries = 0;                 // listed pairs, both directions (padding not counted)
+
+  std::size_t entry_count() const { return entries; }
+  std::size_t row_count() const { return row_length.size(); }
+  std::size_t slot(std::size_t row, std::uint32_t k) const { return slot_of(slice_start.data(), row, k); }
+  Vec3 spring(std::size_t slot) const { return spring_at(springs.data(), slot); }
+  ListView view() {
+    return {row_length.data(), slice_start.data(), neighbors.data(), springs.data()};
+  }
   std::size_t bytes() const;
 };
+
+// Lays out rows given as compressed rows (offsets[i] .. offsets[i + 1] of
+// `partner` and `spring`) as `list`'s slices; built_at and skin are left alone.
+// For tests and for reading a checkpoint, which keeps the compressed form.
+void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint32_t> partner,
+              std::span<const Vec3> spring, NeighborList& list);
 
 // The live springs of a list (those not zero), row by row, taken out before the
 // list is rebuilt in place: only they need carrying over, and they are about

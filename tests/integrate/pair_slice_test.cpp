@@ -1,7 +1,8 @@
-// The batched (SIMD) pair kernel against the scalar one, bit for bit: random
+// The slice (SIMD) pair kernel against the scalar one, bit for bit: random
 // beads packed tight enough that most listed pairs touch, random velocities,
-// spins and springs (some long enough to slide), every switch of the law.
-#include "blendem/integrate/pair_batch.hpp"
+// spins and springs (some long enough to slide), every switch of the law, and
+// a particle count that leaves the last slice part empty.
+#include "blendem/integrate/pair_slice.hpp"
 
 #include <gtest/gtest.h>
 
@@ -36,7 +37,7 @@ Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool cla
   s.materials.clamp_normal = clamp;
   s.materials.build_pair_laws();
 
-  const std::size_t n = 400;
+  const std::size_t n = 403;  // not a whole number of slices
   ParticleStore& p = s.particles;
   p.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -78,88 +79,82 @@ ParticleView view_of(ParticleStore& p) {
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool same_bits(Vec3 a, Vec3 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z); }
 
-void expect_batch_matches_scalar(unsigned types, bool polydisperse, DampingMass mass, bool clamp, bool nominal) {
+void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass mass, bool clamp, bool nominal) {
   Setup s = random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp);
   const std::size_t n = s.particles.size();
-  std::vector<Vec3> scalar_springs = s.springs, batch_springs = s.springs;
+  NeighborList scalar_list, slice_list;
+  set_rows(s.offsets, s.neighbors, s.springs, scalar_list);
+  set_rows(s.offsets, s.neighbors, s.springs, slice_list);
+  ASSERT_EQ(slice_list.entry_count(), s.neighbors.size());
 
-  PairBatchIn in;
+  PairSliceIn in;
   in.particles = view_of(s.particles);
-  in.neighbors = s.neighbors.data();
+  in.particle_count = static_cast<std::uint32_t>(n);
   in.laws = s.materials.pair_law.data();
   in.type_count = types;
   in.particle_damping_mass = mass == DampingMass::particle;
   in.nominal_masses = nominal;
   in.clamp_normal = clamp;
   in.dt = 1e-5;
-  ASSERT_TRUE(load_batch_laws(in));
+  ASSERT_TRUE(load_slice_laws(in));
 
   // The scalar kernel, row by row.
   std::vector<PairTerms> expected(n);
+  const ListView scalar_view = scalar_list.view();
   for (std::size_t i = 0; i < n; ++i)
-    expected[i] = pair_forces_of(static_cast<std::uint32_t>(i), in.particles, s.offsets.data(), s.neighbors.data(),
-                                 scalar_springs.data(), in.laws, types, in.particle_damping_mass, nominal, in.dt);
+    expected[i] = pair_forces_of(static_cast<std::uint32_t>(i), in.particles, scalar_view, in.laws, types,
+                                 in.particle_damping_mass, nominal, in.dt);
 
-  // The batch, over rows that fit, summed in list order.
-  in.tangential = batch_springs.data();
-  static PairBatchOut out;
-  std::vector<std::uint32_t> owner(kPairBatch);
+  // The slices, each lane a row.
+  in.list = slice_list.view();
+  SliceSums out;
   std::size_t contacts = 0, apart = 0;
-  for (std::size_t i = 0; i < n;) {
-    const std::uint32_t first = s.offsets[i];
-    std::size_t stop = i;
-    while (stop < n && s.offsets[stop + 1] - first <= kPairBatch) ++stop;
-    ASSERT_GT(stop, i) << "a row longer than a batch";
-    for (std::size_t r = i; r < stop; ++r)
-      for (std::uint32_t k = s.offsets[r]; k < s.offsets[r + 1]; ++k) owner[k - first] = static_cast<std::uint32_t>(r);
-    evaluate_pair_batch(in, first, s.offsets[stop] - first, owner.data(), out);
-    for (std::size_t r = i; r < stop; ++r) {
-      Vec3 force, torque;
-      std::uint32_t touching = 0;
-      for (std::uint32_t k = s.offsets[r]; k < s.offsets[r + 1]; ++k) {
-        const std::uint32_t e = k - first;
-        force += Vec3{out.fx[e], out.fy[e], out.fz[e]};
-        torque += Vec3{out.tx[e], out.ty[e], out.tz[e]};
-        touching += out.fraction[e] >= 0;
-      }
-      EXPECT_TRUE(same_bits(force, expected[r].force)) << "row " << r;
-      EXPECT_TRUE(same_bits(torque, expected[r].torque)) << "row " << r;
-      EXPECT_EQ(touching, expected[r].contacts) << "row " << r;
-      contacts += touching;
+  for (std::uint32_t slice = 0; slice + 1 < slice_list.slice_start.size(); ++slice) {
+    evaluate_pair_slice(in, slice, out);
+    for (std::uint32_t l = 0; l < kSliceRows && slice * kSliceRows + l < n; ++l) {
+      const std::size_t r = slice * kSliceRows + l;
+      EXPECT_TRUE(same_bits(Vec3{out.fx[l], out.fy[l], out.fz[l]}, expected[r].force)) << "row " << r;
+      EXPECT_TRUE(same_bits(Vec3{out.tx[l], out.ty[l], out.tz[l]}, expected[r].torque)) << "row " << r;
+      EXPECT_EQ(out.contacts[l], expected[r].contacts) << "row " << r;
+      EXPECT_TRUE(same_bits(out.deepest[l], expected[r].max_overlap_fraction)) << "row " << r;
+      EXPECT_EQ(out.partner[l], expected[r].max_overlap_partner) << "row " << r;
+      contacts += out.contacts[l];
     }
-    i = stop;
   }
-  for (std::size_t k = 0; k < s.springs.size(); ++k) {
-    EXPECT_TRUE(same_bits(batch_springs[k], scalar_springs[k])) << "entry " << k;
-    apart += norm2(scalar_springs[k]) == 0;
-  }
+  // Every slot's spring, padding included (which stays zero).
+  ASSERT_EQ(slice_list.springs.size(), scalar_list.springs.size());
+  for (std::size_t k = 0; k < slice_list.springs.size(); ++k)
+    EXPECT_TRUE(same_bits(slice_list.springs[k], scalar_list.springs[k])) << "spring value " << k;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = 0; k < scalar_list.row_length[i]; ++k)
+      apart += norm2(scalar_list.spring(scalar_list.slot(i, k))) == 0;
   // Both sides of the contact test are exercised.
   EXPECT_GT(contacts, s.neighbors.size() / 2);
   EXPECT_GT(apart, 0u);
 }
 
-TEST(PairBatch, OneMaterialNominalMassesBitwiseAsScalar) {
-  expect_batch_matches_scalar(1, false, DampingMass::effective, true, true);
+TEST(PairSlice, OneMaterialNominalMassesBitwiseAsScalar) {
+  expect_slices_match_scalar(1, false, DampingMass::effective, true, true);
 }
-TEST(PairBatch, PolydisperseEffectiveMassBitwiseAsScalar) {
-  expect_batch_matches_scalar(1, true, DampingMass::effective, true, false);
+TEST(PairSlice, PolydisperseEffectiveMassBitwiseAsScalar) {
+  expect_slices_match_scalar(1, true, DampingMass::effective, true, false);
 }
-TEST(PairBatch, PolydisperseParticleMassBitwiseAsScalar) {
-  expect_batch_matches_scalar(1, true, DampingMass::particle, true, false);
+TEST(PairSlice, PolydisperseParticleMassBitwiseAsScalar) {
+  expect_slices_match_scalar(1, true, DampingMass::particle, true, false);
 }
-TEST(PairBatch, NoClampBitwiseAsScalar) { expect_batch_matches_scalar(1, false, DampingMass::effective, false, true); }
-TEST(PairBatch, TwoMaterialsBitwiseAsScalar) {
-  expect_batch_matches_scalar(2, false, DampingMass::effective, true, true);
-  expect_batch_matches_scalar(2, true, DampingMass::particle, true, false);
+TEST(PairSlice, NoClampBitwiseAsScalar) { expect_slices_match_scalar(1, false, DampingMass::effective, false, true); }
+TEST(PairSlice, TwoMaterialsBitwiseAsScalar) {
+  expect_slices_match_scalar(2, false, DampingMass::effective, true, true);
+  expect_slices_match_scalar(2, true, DampingMass::particle, true, false);
 }
-TEST(PairBatch, MoreMaterialsThanTheBatchTakesFallsBack) {
-  PairBatchIn in;
+TEST(PairSlice, MoreMaterialsThanTheSlicesTakeFallsBack) {
+  PairSliceIn in;
   MaterialTable table;
   table.materials.resize(5);
   table.build_pair_laws();
   in.laws = table.pair_law.data();
   in.type_count = 5;
-  EXPECT_FALSE(load_batch_laws(in));
+  EXPECT_FALSE(load_slice_laws(in));
 }
 
 }  // namespace

@@ -1,0 +1,200 @@
+#include "blendem/integrate/pair_slice.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+// One binary for every x86-64 machine: the loader picks the widest clone the
+// CPU runs (AVX-512, AVX2, SSE2). Contraction into FMA is off for the whole
+// build (CMakeLists), so every clone rounds as the scalar kernel does.
+#if defined(__x86_64__) && !defined(BLENDEM_NATIVE_BUILD) && defined(__GNUC__) && !defined(__clang__)
+#define BLENDEM_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define BLENDEM_SIMD_CLONES
+#endif
+
+namespace blendem {
+
+bool load_slice_laws(PairSliceIn& in) {
+  const unsigned laws = in.type_count * in.type_count;
+  if (laws > kSliceLaws) return false;
+  for (unsigned l = 0; l < laws; ++l) {
+    in.stiffness[l] = in.laws[l].stiffness;
+    in.damping_factor[l] = in.laws[l].damping_factor;
+    in.friction[l] = in.laws[l].friction;
+    in.nominal_damping[l] = in.laws[l].nominal_damping;
+  }
+  return true;
+}
+
+bool pair_slice_vectorised() {
+#if defined(BLENDEM_NATIVE_BUILD) || !defined(__x86_64__) || !defined(__GNUC__) || defined(__clang__)
+  return true;  // built for this CPU, or no clones: the compiler's own choice
+#else
+  return __builtin_cpu_supports("avx2");
+#endif
+}
+
+namespace {
+
+// v where the mask is all ones, +0 where it is zero (any v, NaN included).
+inline double masked(double v, std::uint64_t mask) {
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & mask);
+}
+
+// The case's switches as template parameters, so that no select on a loop
+// invariant is left in the loop (GCC 12 does not vectorise it otherwise). With
+// one material the law index is 0 and the types are not read at all (16-bit
+// gathers do not exist); with nominal masses η is the law's.
+template <bool kOneType, bool kNominal, bool kParticleMass>
+__attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, std::uint32_t slice,
+                                                         SliceSums& out) {
+  constexpr std::uint32_t L = kSliceRows;
+  const ParticleView& p = in.particles;
+  const std::uint16_t* __restrict type = p.type;
+  const double* __restrict radius = p.radius;
+  const double* __restrict inv_mass = p.inv_mass;
+  const double* __restrict pos = &p.position[0].x;
+  const double* __restrict vel = &p.velocity[0].x;
+  const double* __restrict spin = &p.angular_velocity[0].x;
+  const double* __restrict law_k = in.stiffness;
+  const double* __restrict law_beta = in.damping_factor;
+  const double* __restrict law_mu = in.friction;
+  const double* __restrict law_eta = in.nominal_damping;
+  const unsigned types = in.type_count;
+  const double dt = in.dt;
+  // The clamp as a floor (−∞: none), a select the lanes can take.
+  const double fn_floor = in.clamp_normal ? 0.0 : -INFINITY;
+
+  // The rows' own numbers, read once for the whole slice. Lanes past the last
+  // particle stand for it; all their slots are padding.
+  alignas(64) std::int32_t own[L];
+  alignas(64) double Ri_[L], xi_[L], yi_[L], zi_[L], vxi_[L], vyi_[L], vzi_[L], wxi_[L], wyi_[L], wzi_[L], mi_[L];
+  alignas(64) double fx[L] = {}, fy[L] = {}, fz[L] = {}, tx[L] = {}, ty[L] = {}, tz[L] = {}, deepest[L] = {};
+  alignas(64) std::uint32_t contacts[L] = {}, partner[L] = {};
+  for (std::uint32_t l = 0; l < L; ++l) {
+    const std::uint32_t i = std::min(slice * L + l, in.particle_count - 1);
+    own[l] = static_cast<std::int32_t>(i);
+    Ri_[l] = radius[i];
+    xi_[l] = pos[3 * i], yi_[l] = pos[3 * i + 1], zi_[l] = pos[3 * i + 2];
+    vxi_[l] = vel[3 * i], vyi_[l] = vel[3 * i + 1], vzi_[l] = vel[3 * i + 2];
+    wxi_[l] = spin[3 * i], wyi_[l] = spin[3 * i + 1], wzi_[l] = spin[3 * i + 2];
+    mi_[l] = inv_mass[i];
+  }
+
+  const std::size_t base = in.list.slice_start[slice];
+  const std::uint32_t width = static_cast<std::uint32_t>((in.list.slice_start[slice + 1] - base) / L);
+  for (std::uint32_t k = 0; k < width; ++k) {
+    const std::uint32_t* __restrict partners = in.list.neighbors + base + k * L;
+    double* __restrict spring = in.list.springs + 3 * (base + k * L);
+#pragma omp simd
+    for (std::uint32_t l = 0; l < L; ++l) {
+      // Signed 32-bit indices: what the x86 gathers take (a list refuses more
+      // than 2³¹ slots long before).
+      const std::int32_t i = own[l], j = static_cast<std::int32_t>(partners[l]);
+      const std::int32_t j3 = 3 * j;
+      const double Ri = Ri_[l], Rj = radius[j];
+      const double dx = xi_[l] - pos[j3], dy = yi_[l] - pos[j3 + 1], dz = zi_[l] - pos[j3 + 2];
+      const double reach = Ri + Rj;
+      const double dist2 = dx * dx + dy * dy + dz * dz;
+      const bool touching = (dist2 < reach * reach) & (j != i);  // a slot that pads the row lists the row itself
+
+      const double dist = std::sqrt(dist2);
+      const double inv = 1.0 / dist;
+      const double nx = inv * dx, ny = inv * dy, nz = inv * dz;
+      const double overlap = reach - dist;
+
+      // Contact-point velocities: v + ω × (∓R·n).
+      const double ax = -Ri * nx, ay = -Ri * ny, az = -Ri * nz;
+      const double bx = Rj * nx, by = Rj * ny, bz = Rj * nz;
+      const double wix = wxi_[l], wiy = wyi_[l], wiz = wzi_[l];
+      const double wjx = spin[j3], wjy = spin[j3 + 1], wjz = spin[j3 + 2];
+      const double uix = vxi_[l] + (wiy * az - wiz * ay), uiy = vyi_[l] + (wiz * ax - wix * az),
+                   uiz = vzi_[l] + (wix * ay - wiy * ax);
+      const double ujx = vel[j3] + (wjy * bz - wjz * by), ujy = vel[j3 + 1] + (wjz * bx - wjx * bz),
+                   ujz = vel[j3 + 2] + (wjx * by - wjy * bx);
+      const double gx = uix - ujx, gy = uiy - ujy, gz = uiz - ujz;
+
+      const std::int32_t law = kOneType ? 0 : static_cast<std::int32_t>(type[i] * types + type[j]);
+      const double k_n = law_k[law];
+      double damping;
+      if constexpr (kNominal) {
+        damping = law_eta[law];
+      } else {
+        const double m_eff =
+            kParticleMass ? 0.5 * (1.0 / mi_[l] + 1.0 / inv_mass[j]) : 1.0 / (mi_[l] + inv_mass[j]);
+        damping = law_beta[law] * std::sqrt(m_eff * k_n);
+      }
+
+      // evaluate_contact, with its branches as selects.
+      const double vn = gx * nx + gy * ny + gz * nz;
+      const double vtx = gx - vn * nx, vty = gy - vn * ny, vtz = gz - vn * nz;
+      double fn = k_n * overlap - damping * vn;
+      fn = fn < fn_floor ? fn_floor : fn;
+
+      const double t0x = spring[l], t0y = spring[L + l], t0z = spring[2 * L + l];
+      const double old_length2 = t0x * t0x + t0y * t0y + t0z * t0z;
+      const double tn = t0x * nx + t0y * ny + t0z * nz;
+      double sx = t0x - tn * nx, sy = t0y - tn * ny, sz = t0z - tn * nz;
+      const double new_length2 = sx * sx + sy * sy + sz * sz;
+      const double root = std::sqrt(old_length2 / new_length2);
+      const double rescale = ((old_length2 > 0) & (new_length2 > 0)) ? root : 1.0;
+      sx = rescale * sx, sy = rescale * sy, sz = rescale * sz;
+      sx += dt * vtx, sy += dt * vty, sz += dt * vtz;
+
+      const double mk = -k_n;
+      double ftx = mk * sx - damping * vtx, fty = mk * sy - damping * vty, ftz = mk * sz - damping * vtz;
+      const double ft_limit = law_mu[law] * std::fabs(fn);
+      const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+      const bool sliding = ft2 > ft_limit * ft_limit;
+      const double cap = ft_limit / std::sqrt(ft2);
+      const double cx = cap * ftx, cy = cap * fty, cz = cap * ftz;
+      const double back = -1.0 / k_n;
+      ftx = sliding ? cx : ftx, fty = sliding ? cy : fty, ftz = sliding ? cz : ftz;
+      sx = sliding ? back * (cx + damping * vtx) : sx;
+      sy = sliding ? back * (cy + damping * vty) : sy;
+      sz = sliding ? back * (cz + damping * vtz) : sz;
+
+      // A pair apart keeps a zero spring and adds +0, which changes no sum
+      // that starts at +0. Masks rather than selects: GCC turns this many
+      // selects on one condition back into branches, and then vectorises nothing.
+      const std::uint64_t mask = touching ? ~std::uint64_t{0} : 0;
+      spring[l] = masked(sx, mask);
+      spring[L + l] = masked(sy, mask);
+      spring[2 * L + l] = masked(sz, mask);
+      fx[l] += masked(fn * nx + ftx, mask);
+      fy[l] += masked(fn * ny + fty, mask);
+      fz[l] += masked(fn * nz + ftz, mask);
+      tx[l] += masked(ay * ftz - az * fty, mask);
+      ty[l] += masked(az * ftx - ax * ftz, mask);
+      tz[l] += masked(ax * fty - ay * ftx, mask);
+      const double smaller = Ri < Rj ? Ri : Rj;
+      const double fraction = touching ? overlap / (2.0 * smaller) : -1.0;
+      contacts[l] += fraction >= 0;
+      const bool deeper = fraction > deepest[l];
+      const std::uint32_t take = 0u - static_cast<std::uint32_t>(deeper);
+      deepest[l] = deeper ? fraction : deepest[l];
+      partner[l] = (partner[l] & ~take) | (static_cast<std::uint32_t>(j) & take);
+    }
+  }
+  for (std::uint32_t l = 0; l < L; ++l) {
+    out.fx[l] = fx[l], out.fy[l] = fy[l], out.fz[l] = fz[l];
+    out.tx[l] = tx[l], out.ty[l] = ty[l], out.tz[l] = tz[l];
+    out.deepest[l] = deepest[l], out.contacts[l] = contacts[l], out.partner[l] = partner[l];
+  }
+}
+
+}  // namespace
+
+BLENDEM_SIMD_CLONES
+void evaluate_pair_slice(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) {
+  const bool one = in.type_count == 1, nominal = in.nominal_masses, mean = in.particle_damping_mass;
+  if (one && nominal) return evaluate_rows<true, true, false>(in, slice, out);
+  if (one && mean) return evaluate_rows<true, false, true>(in, slice, out);
+  if (one) return evaluate_rows<true, false, false>(in, slice, out);
+  if (nominal) return evaluate_rows<false, true, false>(in, slice, out);
+  if (mean) return evaluate_rows<false, false, true>(in, slice, out);
+  evaluate_rows<false, false, false>(in, slice, out);
+}
+
+}  // namespace blendem
