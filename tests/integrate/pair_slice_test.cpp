@@ -37,7 +37,7 @@ Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool cla
   s.materials.clamp_normal = clamp;
   s.materials.build_pair_laws();
 
-  const std::size_t n = 403;  // not a whole number of slices
+  const std::size_t n = 403;  // not a whole number of slices, nor of lane windows
   ParticleStore& p = s.particles;
   p.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -89,7 +89,6 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
 
   PairSliceIn in;
   in.particles = view_of(s.particles);
-  in.particle_count = static_cast<std::uint32_t>(n);
   in.laws = s.materials.pair_law.data();
   in.type_count = types;
   in.particle_damping_mass = mass == DampingMass::particle;
@@ -109,10 +108,13 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   in.list = slice_list.view();
   SliceSums out;
   std::size_t contacts = 0, apart = 0;
-  for (std::uint32_t slice = 0; slice + 1 < slice_list.slice_start.size(); ++slice) {
+  std::vector<int> seen(n, 0);
+  for (std::uint32_t slice = 0; slice < slice_list.slice_count(); ++slice) {
     evaluate_pair_slice(in, slice, out);
-    for (std::uint32_t l = 0; l < kSliceRows && slice * kSliceRows + l < n; ++l) {
-      const std::size_t r = slice * kSliceRows + l;
+    for (std::uint32_t l = 0; l < kSliceRows; ++l) {
+      const std::uint32_t r = slice_list.lane_row[slice * kSliceRows + l];
+      if (r == kNoRow) continue;
+      ++seen[r];
       EXPECT_TRUE(same_bits(Vec3{out.fx[l], out.fy[l], out.fz[l]}, expected[r].force)) << "row " << r;
       EXPECT_TRUE(same_bits(Vec3{out.tx[l], out.ty[l], out.tz[l]}, expected[r].torque)) << "row " << r;
       EXPECT_EQ(out.contacts[l], expected[r].contacts) << "row " << r;
@@ -121,6 +123,7 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
       contacts += out.contacts[l];
     }
   }
+  for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(seen[i], 1) << "row " << i << " in a lane once";
   // Every slot's spring, padding included (which stays zero).
   ASSERT_EQ(slice_list.springs.size(), scalar_list.springs.size());
   for (std::size_t k = 0; k < slice_list.springs.size(); ++k)

@@ -46,7 +46,7 @@ BLENDEM_HD inline PairTerms pair_forces_of(std::uint32_t i, const ParticleView& 
   const Vec3 vi = p.velocity[i];
   const Vec3 wi = p.angular_velocity[i];
   for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
-    const std::size_t e = slot_of(list.slice_start, i, k);
+    const std::size_t e = slot_of(list.row_lane, list.slice_start, i, k);
     const std::uint32_t j = list.neighbors[e];
     const Vec3 d = ri - p.position[j];
     const double Rj = p.radius[j];

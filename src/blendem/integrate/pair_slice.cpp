@@ -66,14 +66,15 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
   // The clamp as a floor (−∞: none), a select the lanes can take.
   const double fn_floor = in.clamp_normal ? 0.0 : -INFINITY;
 
-  // The rows' own numbers, read once for the whole slice. Lanes past the last
-  // particle stand for it; all their slots are padding.
+  // The rows' own numbers, read once for the whole slice. A lane with no row
+  // stands for the slice's first row; all its slots are padding.
   alignas(64) std::int32_t own[L];
   alignas(64) double Ri_[L], xi_[L], yi_[L], zi_[L], vxi_[L], vyi_[L], vzi_[L], wxi_[L], wyi_[L], wzi_[L], mi_[L];
   alignas(64) double fx[L] = {}, fy[L] = {}, fz[L] = {}, tx[L] = {}, ty[L] = {}, tz[L] = {}, deepest[L] = {};
   alignas(64) std::uint32_t contacts[L] = {}, partner[L] = {};
   for (std::uint32_t l = 0; l < L; ++l) {
-    const std::uint32_t i = std::min(slice * L + l, in.particle_count - 1);
+    const std::uint32_t row = in.list.lane_row[slice * L + l];
+    const std::uint32_t i = row != kNoRow ? row : in.list.lane_row[slice * L];
     own[l] = static_cast<std::int32_t>(i);
     Ri_[l] = radius[i];
     xi_[l] = pos[3 * i], yi_[l] = pos[3 * i + 1], zi_[l] = pos[3 * i + 2];

@@ -16,7 +16,6 @@ inline constexpr unsigned kSliceLaws = 16;
 
 struct PairSliceIn {
   ParticleView particles;
-  std::uint32_t particle_count = 0;
   ListView list;
   const ContactLaw* __restrict laws;  // [type_i * type_count + type_j]
   unsigned type_count = 1;
@@ -28,9 +27,9 @@ struct PairSliceIn {
   double dt = 0;
 };
 
-// Per row (lane) of the slice: the sums of its contacts, as pair_forces_of
-// gives them, and its deepest contact as a fraction of the smaller diameter
-// (0 and partner 0 when none).
+// Per lane of the slice (its row: ListView::lane_row): the sums of the row's
+// contacts, as pair_forces_of gives them, and its deepest contact as a
+// fraction of the smaller diameter (0 and partner 0 when none).
 struct SliceSums {
   double fx[kSliceRows], fy[kSliceRows], fz[kSliceRows];
   double tx[kSliceRows], ty[kSliceRows], tz[kSliceRows];

@@ -60,10 +60,14 @@ void update_poses(const Model& model, State& state) {
   for (std::size_t b = 0; b < model.bodies.size(); ++b) state.poses[b] = body_pose(model.bodies[b], state.time);
 }
 
+// Keeps the deepest contact of the block; of equal ones, the lowest row's (the
+// slices visit a block's rows out of order, the result must not depend on it).
 void note_pair_terms(BlockDiagnostics& diag, std::uint32_t i, std::uint32_t contacts, double fraction,
                      std::uint32_t partner) {
   diag.pair_entries_in_contact += contacts;
-  if (fraction > diag.max_overlap_fraction) {
+  const bool deeper = fraction > diag.max_overlap_fraction;
+  const bool tie = fraction == diag.max_overlap_fraction && fraction > 0 && i < diag.max_overlap_particle;
+  if (deeper || tie) {
     diag.max_overlap_fraction = fraction;
     diag.max_overlap_particle = i;
     diag.max_overlap_partner = partner;
@@ -80,20 +84,22 @@ void pair_row_scalar(const PairSliceIn& in, std::size_t i, BlockDiagnostics& dia
   note_pair_terms(diag, static_cast<std::uint32_t>(i), t.contacts, t.max_overlap_fraction, t.max_overlap_partner);
 }
 
-// Blocks are whole slices, so that each slice is one thread's.
-static_assert(kReduceBlock % kSliceRows == 0);
+// Blocks are whole windows of lanes, so that each slice is one block's.
+static_assert(kReduceBlock % kLaneWindow == 0);
 
-// Rows [begin, end) of one block, slice by slice (pair_slice.hpp).
-void pair_forces_of_block(const PairSliceIn& in, std::size_t begin, std::size_t end, BlockDiagnostics& diag) {
+// The rows of block b, slice by slice (pair_slice.hpp).
+void pair_forces_of_block(const PairSliceIn& in, std::size_t slices, std::size_t b, BlockDiagnostics& diag) {
   alignas(64) SliceSums sums;
   const ParticleView& p = in.particles;
-  for (std::size_t r0 = begin; r0 < end; r0 += kSliceRows) {
-    evaluate_pair_slice(in, static_cast<std::uint32_t>(r0 / kSliceRows), sums);
-    for (std::size_t l = 0; l < kSliceRows && r0 + l < end; ++l) {
-      const std::size_t r = r0 + l;
+  constexpr std::size_t kBlockSlices = kReduceBlock / kSliceRows;
+  for (std::size_t s = b * kBlockSlices; s < std::min(slices, (b + 1) * kBlockSlices); ++s) {
+    evaluate_pair_slice(in, static_cast<std::uint32_t>(s), sums);
+    for (std::size_t l = 0; l < kSliceRows; ++l) {
+      const std::uint32_t r = in.list.lane_row[s * kSliceRows + l];
+      if (r == kNoRow) continue;
       p.force[r] = Vec3{sums.fx[l], sums.fy[l], sums.fz[l]};
       p.torque[r] = Vec3{sums.tx[l], sums.ty[l], sums.tz[l]};
-      note_pair_terms(diag, static_cast<std::uint32_t>(r), sums.contacts[l], sums.deepest[l], sums.partner[l]);
+      note_pair_terms(diag, r, sums.contacts[l], sums.deepest[l], sums.partner[l]);
     }
   }
 }
@@ -102,7 +108,6 @@ void pair_forces(const Model& model, State& state) {
   ParticleStore& p = state.particles;
   PairSliceIn in;
   in.particles = view_of(p);
-  in.particle_count = static_cast<std::uint32_t>(p.size());
   in.list = state.neighbors.view();
   in.laws = model.materials.pair_law.data();
   in.type_count = static_cast<unsigned>(model.materials.count());
@@ -118,7 +123,7 @@ void pair_forces(const Model& model, State& state) {
     diag = BlockDiagnostics{};
     const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
     if (vectorised) {
-      pair_forces_of_block(in, b * kReduceBlock, end, diag);
+      pair_forces_of_block(in, state.neighbors.slice_count(), b, diag);
       continue;
     }
     for (std::size_t i = b * kReduceBlock; i < end; ++i) pair_row_scalar(in, i, diag);

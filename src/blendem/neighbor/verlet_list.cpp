@@ -59,19 +59,38 @@ std::size_t SpringCarry::bytes() const {
 
 namespace {
 
-// Sizes the slices for `list.row_length` (each as wide as its longest row) and
-// the slot arrays for them; the slots' contents are left to the caller.
+// Deals each window's rows to its lanes, longest first (ties in index order),
+// sizes the slices (each as wide as its longest row) and the slot arrays for
+// them; the slots' contents are left to the caller.
 void lay_out_slices(NeighborList& list) {
   const std::size_t n = list.row_length.size();
-  const std::size_t slices = (n + kSliceRows - 1) / kSliceRows;
+  const std::size_t slices = (n + kSliceRows - 1) / kSliceRows;  // windows are whole slices but the last
+  const std::size_t windows = (n + kLaneWindow - 1) / kLaneWindow;
+  const std::ptrdiff_t sw = static_cast<std::ptrdiff_t>(windows);
+  list.row_lane.resize(n);
+  list.lane_row.assign(slices * kSliceRows, kNoRow);
   list.slice_start.assign(slices + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t w = 0; w < sw; ++w) {
+    const std::uint32_t first = static_cast<std::uint32_t>(w * kLaneWindow);
+    const std::uint32_t count = static_cast<std::uint32_t>(std::min<std::size_t>(kLaneWindow, n - first));
+    std::uint32_t order[kLaneWindow];
+    for (std::uint32_t q = 0; q < count; ++q) order[q] = first + q;
+    std::stable_sort(order, order + count,
+                     [&](std::uint32_t a, std::uint32_t b) { return list.row_length[a] > list.row_length[b]; });
+    for (std::uint32_t q = 0; q < count; ++q) {
+      list.row_lane[order[q]] = first + q;
+      list.lane_row[first + q] = order[q];
+    }
+  }
   std::uint64_t slots = 0, entries = 0;
   for (std::size_t s = 0; s < slices; ++s) {
     std::uint32_t width = 0;
-    for (std::size_t r = s * kSliceRows; r < std::min(n, (s + 1) * kSliceRows); ++r) {
-      width = std::max(width, list.row_length[r]);
-      entries += list.row_length[r];
-    }
+    for (std::size_t lane = s * kSliceRows; lane < (s + 1) * kSliceRows; ++lane)
+      if (list.lane_row[lane] != kNoRow) {
+        width = std::max(width, list.row_length[list.lane_row[lane]]);
+        entries += list.row_length[list.lane_row[lane]];
+      }
     slots += static_cast<std::uint64_t>(width) * kSliceRows;
     if (slots > 0x7FFFFFF0u) throw std::runtime_error("neighbor list too large");
     list.slice_start[s + 1] = static_cast<std::uint32_t>(slots);
@@ -81,22 +100,23 @@ void lay_out_slices(NeighborList& list) {
   size_for_reuse(list.springs, 3 * slots);
 }
 
-// Marks row i's slots from its length to its slice's width as padding (the row
-// itself as partner; rows past the end pad with the last particle) and zeroes
-// all its springs.
-void pad_row(NeighborList& list, std::size_t i) {
-  const std::size_t n = list.row_length.size(), s = i / kSliceRows;
+// Marks a lane's slots from its row's length to its slice's width as padding
+// (the row itself as partner; a lane with no row pads with its slice's first
+// row, which every slice has) and zeroes all its springs.
+void pad_lane(NeighborList& list, std::size_t lane) {
+  const std::size_t s = lane / kSliceRows;
   const std::uint32_t width = (list.slice_start[s + 1] - list.slice_start[s]) / kSliceRows;
-  const std::uint32_t self = static_cast<std::uint32_t>(std::min(i, n - 1));
-  const std::uint32_t length = i < n ? list.row_length[i] : 0;
-  for (std::uint32_t k = length; k < width; ++k) list.neighbors[list.slot(i, k)] = self;
-  for (std::uint32_t k = 0; k < width; ++k) set_spring(list.springs.data(), list.slot(i, k), Vec3{});
+  const std::uint32_t row = list.lane_row[lane];
+  const std::uint32_t self = row != kNoRow ? row : list.lane_row[s * kSliceRows];
+  const std::uint32_t length = row != kNoRow ? list.row_length[row] : 0;
+  const std::size_t first = list.slice_start[s] + lane % kSliceRows;
+  for (std::uint32_t k = length; k < width; ++k) list.neighbors[first + k * kSliceRows] = self;
+  for (std::uint32_t k = 0; k < width; ++k) set_spring(list.springs.data(), first + k * kSliceRows, Vec3{});
 }
 
-// The rows past the last particle in the last slice, all padding.
+// The lanes past the last particle, all padding.
 void pad_tail(NeighborList& list) {
-  const std::size_t n = list.row_length.size();
-  for (std::size_t i = n; i < (list.slice_start.size() - 1) * kSliceRows; ++i) pad_row(list, i);
+  for (std::size_t lane = list.row_length.size(); lane < list.lane_row.size(); ++lane) pad_lane(list, lane);
 }
 
 }  // namespace
@@ -108,7 +128,7 @@ void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint3
   for (std::size_t i = 0; i < n; ++i) list.row_length[i] = offsets[i + 1] - offsets[i];
   lay_out_slices(list);
   for (std::size_t i = 0; i < n; ++i) {
-    pad_row(list, i);
+    pad_lane(list, list.row_lane[i]);
     for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
       list.neighbors[list.slot(i, k)] = partner[offsets[i] + k];
       set_spring(list.springs.data(), list.slot(i, k), spring[offsets[i] + k]);
@@ -173,12 +193,12 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
 
   const bool has_history = carry.offsets.size() == n + 1;
   auto old_of = [&](std::uint32_t j) { return old_index.empty() ? j : old_index[j]; };
-  // Chunks of whole slices, so that no two threads write into one slice's lines.
-  static_assert(1024 % kSliceRows == 0);
+  // Chunks of whole windows, so that threads seldom write into one slice's lines.
+  static_assert(1024 % kLaneWindow == 0);
 #pragma omp parallel for schedule(dynamic, 1024)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     const std::uint32_t length = list.row_length[i];
-    pad_row(list, i);
+    pad_lane(list, list.row_lane[i]);
     std::uint32_t* const slots = list.neighbors.data() + list.slot(i, 0);
     if (length < kRowBuffer) {
       std::uint32_t row[kRowBuffer];

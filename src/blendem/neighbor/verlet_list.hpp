@@ -1,13 +1,15 @@
 #pragma once
-// Full Verlet neighbor list with a skin, in slices of kSliceRows consecutive
-// rows (particles). Within a slice the entries are stored column by column:
-// slot `slice_start[s] + k·kSliceRows + lane` is the k-th partner of row
-// s·kSliceRows + lane. So the pair kernel takes the k-th entries of a slice's
-// rows as one vector (one SIMD lane a row, one GPU thread a row later), each row
-// sums its own contacts in its own order, with no pass over per-entry results:
-// the forces are the same on any thread count, and no two threads write one
-// particle. A slice is as wide as its longest row; the shorter rows are padded
-// with slots whose partner is the row itself, which the kernels skip.
+// Full Verlet neighbor list with a skin, in slices of kSliceRows rows, one row
+// (particle) a lane. Within a slice the entries are stored column by column:
+// slot `slice_start[s] + k·kSliceRows + lane` is the k-th partner of the row in
+// that lane. So the pair kernel takes the k-th entries of a slice's rows as one
+// vector (one SIMD lane a row, one GPU thread a row later), and each row sums
+// its own contacts in its own order, with no pass over per-entry results: the
+// forces are the same on any thread count, and no two threads write one
+// particle. A slice is as wide as its longest row; shorter rows are padded with
+// slots whose partner is the row itself, which the kernels skip. To keep that
+// padding small, the rows of each window of kLaneWindow consecutive particles
+// are dealt to the window's lanes longest first.
 //
 // Each entry carries the tangential spring of its contact, stored likewise by
 // component ([slice][k][x, y, z][lane]), so that a lane's three components are
@@ -25,17 +27,26 @@
 namespace blendem {
 
 inline constexpr std::uint32_t kSliceRows = 16;
+// Rows are dealt to lanes within windows of this many particles (whole slices;
+// a window never spans two of the step's blocks).
+inline constexpr std::uint32_t kLaneWindow = 256;
+static_assert(kLaneWindow % kSliceRows == 0);
+inline constexpr std::uint32_t kNoRow = 0xFFFFFFFFu;  // a lane past the last particle
 
 // Plain pointers into a list, what the kernels take.
 struct ListView {
   const std::uint32_t* __restrict row_length;
+  const std::uint32_t* __restrict row_lane;    // per row: its lane, slice · kSliceRows + lane
+  const std::uint32_t* __restrict lane_row;    // per lane: its row, or kNoRow
   const std::uint32_t* __restrict slice_start;
   const std::uint32_t* __restrict neighbors;
   double* __restrict springs;
 };
 
-BLENDEM_HD inline std::size_t slot_of(const std::uint32_t* slice_start, std::size_t row, std::uint32_t k) {
-  return slice_start[row / kSliceRows] + static_cast<std::size_t>(k) * kSliceRows + row % kSliceRows;
+BLENDEM_HD inline std::size_t slot_of(const std::uint32_t* row_lane, const std::uint32_t* slice_start,
+                                      std::size_t row, std::uint32_t k) {
+  const std::uint32_t lane = row_lane[row];
+  return slice_start[lane / kSliceRows] + static_cast<std::size_t>(k) * kSliceRows + lane % kSliceRows;
 }
 // Index of component c (0, 1, 2) of slot e's spring.
 BLENDEM_HD inline std::size_t spring_index(std::size_t e, unsigned c) {
@@ -51,6 +62,8 @@ BLENDEM_HD inline void set_spring(double* springs, std::size_t e, Vec3 s) {
 
 struct NeighborList {
   std::vector<std::uint32_t> row_length;   // N: entries of each row
+  std::vector<std::uint32_t> row_lane;     // N: each row's lane (slice · kSliceRows + lane)
+  std::vector<std::uint32_t> lane_row;     // slices · kSliceRows: each lane's row, or kNoRow
   std::vector<std::uint32_t> slice_start;  // slices + 1: first slot of each slice
   std::vector<std::uint32_t> neighbors;    // per slot: partner's array index (padding: the row itself)
   std::vector<double> springs;             // 3 per slot, m: tangential spring; zero when not in contact
@@ -60,10 +73,13 @@ struct NeighborList {
 
   std::size_t entry_count() const { return entries; }
   std::size_t row_count() const { return row_length.size(); }
-  std::size_t slot(std::size_t row, std::uint32_t k) const { return slot_of(slice_start.data(), row, k); }
+  std::size_t slice_count() const { return slice_start.empty() ? 0 : slice_start.size() - 1; }
+  std::size_t slot(std::size_t row, std::uint32_t k) const {
+    return slot_of(row_lane.data(), slice_start.data(), row, k);
+  }
   Vec3 spring(std::size_t slot) const { return spring_at(springs.data(), slot); }
   ListView view() {
-    return {row_length.data(), slice_start.data(), neighbors.data(), springs.data()};
+    return {row_length.data(), row_lane.data(), lane_row.data(), slice_start.data(), neighbors.data(), springs.data()};
   }
   std::size_t bytes() const;
 };
