@@ -59,6 +59,31 @@ std::size_t SpringCarry::bytes() const {
 
 namespace {
 
+// order[0 .. count) = first + the indices of `length` from the longest to the
+// shortest, equal lengths in index order: a counting sort (rows are short), the
+// library's stable sort when some row is not.
+void deal_longest_first(const std::uint32_t* length, std::uint32_t count, std::uint32_t first,
+                        std::uint32_t* order) {
+  constexpr std::uint32_t kBuckets = 128;
+  std::uint32_t longest = 0;
+  for (std::uint32_t q = 0; q < count; ++q) longest = std::max(longest, length[q]);
+  if (longest >= kBuckets) {
+    for (std::uint32_t q = 0; q < count; ++q) order[q] = first + q;
+    std::stable_sort(order, order + count,
+                     [&](std::uint32_t a, std::uint32_t b) { return length[a - first] > length[b - first]; });
+    return;
+  }
+  std::uint32_t start[kBuckets + 1] = {};  // start[L]: rows longer than L
+  for (std::uint32_t q = 0; q < count; ++q) ++start[length[q]];
+  std::uint32_t longer = 0;
+  for (std::uint32_t l = longest + 1; l-- > 0;) {
+    const std::uint32_t here = start[l];
+    start[l] = longer;
+    longer += here;
+  }
+  for (std::uint32_t q = 0; q < count; ++q) order[start[length[q]]++] = first + q;
+}
+
 // Deals each window's rows to its lanes, longest first (ties in index order),
 // sizes the slices (each as wide as its longest row) and the slot arrays for
 // them; the slots' contents are left to the caller.
@@ -75,9 +100,7 @@ void lay_out_slices(NeighborList& list) {
     const std::uint32_t first = static_cast<std::uint32_t>(w * kLaneWindow);
     const std::uint32_t count = static_cast<std::uint32_t>(std::min<std::size_t>(kLaneWindow, n - first));
     std::uint32_t order[kLaneWindow];
-    for (std::uint32_t q = 0; q < count; ++q) order[q] = first + q;
-    std::stable_sort(order, order + count,
-                     [&](std::uint32_t a, std::uint32_t b) { return list.row_length[a] > list.row_length[b]; });
+    deal_longest_first(list.row_length.data() + first, count, first, order);
     for (std::uint32_t q = 0; q < count; ++q) {
       list.row_lane[order[q]] = first + q;
       list.lane_row[first + q] = order[q];
@@ -102,7 +125,7 @@ void lay_out_slices(NeighborList& list) {
 
 // Marks a lane's slots from its row's length to its slice's width as padding
 // (the row itself as partner; a lane with no row pads with its slice's first
-// row, which every slice has) and zeroes all its springs.
+// row, which every slice has). The springs are zeroed apart, in one pass.
 void pad_lane(NeighborList& list, std::size_t lane) {
   const std::size_t s = lane / kSliceRows;
   const std::uint32_t width = (list.slice_start[s + 1] - list.slice_start[s]) / kSliceRows;
@@ -111,7 +134,13 @@ void pad_lane(NeighborList& list, std::size_t lane) {
   const std::uint32_t length = row != kNoRow ? list.row_length[row] : 0;
   const std::size_t first = list.slice_start[s] + lane % kSliceRows;
   for (std::uint32_t k = length; k < width; ++k) list.neighbors[first + k * kSliceRows] = self;
-  for (std::uint32_t k = 0; k < width; ++k) set_spring(list.springs.data(), first + k * kSliceRows, Vec3{});
+}
+
+void zero_springs(NeighborList& list) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(list.springs.size());
+  double* springs = list.springs.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < n; ++k) springs[k] = 0;
 }
 
 // The lanes past the last particle, all padding.
@@ -127,6 +156,7 @@ void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint3
   list.row_length.resize(n);
   for (std::size_t i = 0; i < n; ++i) list.row_length[i] = offsets[i + 1] - offsets[i];
   lay_out_slices(list);
+  zero_springs(list);
   for (std::size_t i = 0; i < n; ++i) {
     pad_lane(list, list.row_lane[i]);
     for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
@@ -190,6 +220,7 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
     list.row_length[i] = count;
   }
   lay_out_slices(list);
+  zero_springs(list);
 
   const bool has_history = carry.offsets.size() == n + 1;
   auto old_of = [&](std::uint32_t j) { return old_index.empty() ? j : old_index[j]; };
