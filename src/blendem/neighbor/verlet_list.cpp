@@ -148,6 +148,15 @@ void pad_tail(NeighborList& list) {
   for (std::size_t lane = list.row_length.size(); lane < list.lane_row.size(); ++lane) pad_lane(list, lane);
 }
 
+// The spring of a pair's other entry: the two sides compute the same
+// expressions with the normal reversed, so each non-zero component is exactly
+// negated, while a zero comes out of the same operation on both sides with
+// the same sign (x − x is +0 whatever the sign of x).
+Vec3 mirrored(Vec3 s) {
+  auto flip = [](double x) { return x == 0 ? x : -x; };
+  return {flip(s.x), flip(s.y), flip(s.z)};
+}
+
 }  // namespace
 
 void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint32_t> partner,
@@ -178,7 +187,10 @@ void collect_springs(const NeighborList& list, SpringCarry& carry) {
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     std::uint32_t live = 0;
-    for (std::uint32_t k = 0; k < list.row_length[i]; ++k) live += norm2(list.spring(list.slot(i, k))) != 0;
+    for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
+      const std::size_t e = list.slot(i, k);
+      live += list.neighbors[e] > static_cast<std::uint32_t>(i) && norm2(list.spring(e)) != 0;
+    }
     carry.offsets[i + 1] = live;
   }
   for (std::size_t i = 0; i < n; ++i) carry.offsets[i + 1] += carry.offsets[i];
@@ -190,7 +202,7 @@ void collect_springs(const NeighborList& list, SpringCarry& carry) {
     for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
       const std::size_t e = list.slot(i, k);
       const Vec3 s = list.spring(e);
-      if (norm2(s) != 0) {
+      if (list.neighbors[e] > static_cast<std::uint32_t>(i) && norm2(s) != 0) {
         carry.partner[c] = list.neighbors[e];
         carry.spring[c] = s;
         ++c;
@@ -247,15 +259,20 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
       });
     }
     if (!has_history) continue;
-    // Each live spring goes to the entry of the same partner (a pair listed
-    // then and out of reach now loses its spring, as it would have opened).
+    // Each entry takes the live spring of its pair, if there was one (a pair
+    // listed then and out of reach now loses it, as it would have opened); the
+    // carry holds it from the lower old index's side.
     const std::uint32_t old_i = old_of(static_cast<std::uint32_t>(i));
-    for (std::uint32_t p = carry.offsets[old_i]; p < carry.offsets[old_i + 1]; ++p)
-      for (std::uint32_t q = 0; q < length; ++q)
-        if (old_of(slots[q * kSliceRows]) == carry.partner[p]) {
-          set_spring(list.springs.data(), list.slot(i, q), carry.spring[p]);
+    for (std::uint32_t q = 0; q < length; ++q) {
+      const std::uint32_t old_j = old_of(slots[q * kSliceRows]);
+      const bool own_side = old_i < old_j;
+      const std::uint32_t row = own_side ? old_i : old_j, partner = own_side ? old_j : old_i;
+      for (std::uint32_t p = carry.offsets[row]; p < carry.offsets[row + 1]; ++p)
+        if (carry.partner[p] == partner) {
+          set_spring(list.springs.data(), list.slot(i, q), own_side ? carry.spring[p] : mirrored(carry.spring[p]));
           break;
         }
+    }
   }
   pad_tail(list);
   list.built_at.assign(positions.begin(), positions.end());

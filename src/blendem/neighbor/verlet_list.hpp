@@ -91,16 +91,18 @@ void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint3
               std::span<const Vec3> spring, NeighborList& list);
 
 // The live springs of a list (those not zero), row by row, taken out before the
-// list is rebuilt in place: only they need carrying over, and they are about
-// half its entries. Kept from rebuild to rebuild so that its arrays are reused.
+// list is rebuilt in place: only they need carrying over, and only from one
+// side of each pair (the lower index's; the other entry's is its mirror), a
+// quarter of the list's entries. Kept from rebuild to rebuild so that its
+// arrays are reused.
 struct SpringCarry {
   std::vector<std::uint32_t> offsets;  // N + 1 of the list they came from; empty when there is none
-  std::vector<std::uint32_t> partner;  // the partner's array index in that list
+  std::vector<std::uint32_t> partner;  // the partner's array index in that list (above the row's)
   std::vector<Vec3> spring;            // m
   std::size_t bytes() const;
 };
 
-// Copies the live springs of `list` into `carry`.
+// Copies the live springs of `list` into `carry`, each pair's once.
 void collect_springs(const NeighborList& list, SpringCarry& carry);
 
 // Builds `list` for `positions` (radius per particle; a pair is listed when the
