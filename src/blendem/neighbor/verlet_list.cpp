@@ -49,8 +49,9 @@ constexpr std::uint32_t kRowBuffer = 512;
 }  // namespace
 
 std::size_t NeighborList::bytes() const {
-  return capacity_bytes(row_length) + capacity_bytes(slice_start) + capacity_bytes(neighbors) +
-         capacity_bytes(springs) + capacity_bytes(built_at);
+  return capacity_bytes(row_length) + capacity_bytes(row_lane) + capacity_bytes(lane_row) +
+         capacity_bytes(slice_start) + capacity_bytes(neighbors) + capacity_bytes(springs) +
+         capacity_bytes(built_at);
 }
 
 std::size_t SpringCarry::bytes() const {
