@@ -73,7 +73,8 @@ Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool cla
 ParticleView view_of(ParticleStore& p) {
   return {p.type.data(),     p.radius.data(),   p.inv_mass.data(),
           p.position.data(), p.velocity.data(), p.angular_velocity.data(),
-          p.force.data(),    p.torque.data(),   p.wall_slots.data()};
+          p.force.data(),    p.torque.data(),   p.wall_set.data(),
+          p.wall_pool.data()};
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }

@@ -24,7 +24,8 @@ struct ParticleView {
   const Vec3* __restrict angular_velocity;
   Vec3* __restrict force;
   Vec3* __restrict torque;
-  WallSlots* __restrict wall_slots;
+  const std::uint32_t* __restrict wall_set;  // per particle, into wall_pool (ParticleStore)
+  WallSlots* __restrict wall_pool;
 };
 
 struct PairTerms {
@@ -122,7 +123,7 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
                                       WallTerms& out, Load& load) {
   const Vec3 r = p.position[i];
   const double R = p.radius[i];
-  WallSlots& slots = p.wall_slots[i];
+  WallSlots& slots = p.wall_pool[p.wall_set[i]];  // the caller gave the bead a set
   const Vec3 r_body = moving ? transpose_times(pose.rotation, r - pose.axis_point) + pose.axis_point : r;
   for (unsigned s = first_shape; s < first_shape + shape_count; ++s) {
     const DistanceSample sample = sample_shape(shapes[s], grids, r_body);

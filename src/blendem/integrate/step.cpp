@@ -24,7 +24,8 @@ struct PhaseTimer {
 ParticleView view_of(ParticleStore& p) {
   return {p.type.data(),     p.radius.data(),   p.inv_mass.data(),
           p.position.data(), p.velocity.data(), p.angular_velocity.data(),
-          p.force.data(),    p.torque.data(),   p.wall_slots.data()};
+          p.force.data(),    p.torque.data(),   p.wall_set.data(),
+          p.wall_pool.data()};
 }
 
 std::ptrdiff_t blocks_of(std::size_t n) { return static_cast<std::ptrdiff_t>(reduce_block_count(n)); }
@@ -194,9 +195,48 @@ void prepare_wall_culling(const Model& model, State& state) {
   }
 }
 
+// Whether bead i is out of reach of body k this step (wall culling).
+inline bool culled(const State& state, const double* turned, bool cull, std::size_t i, std::size_t k,
+                   std::size_t bodies) {
+  return cull && turned[k] < state.cull_budget[i * bodies + k];
+}
+
+// Gives a set of wall slots (all free) to each bead that this step tests
+// against some body and has none: counted block by block, then handed out in
+// bead order, so that the pool is laid out alike on any thread count.
+void provide_wall_sets(const Model& model, State& state, const double* turned, bool cull) {
+  ParticleStore& p = state.particles;
+  const std::size_t n = p.size(), bodies = model.bodies.size();
+  if (bodies == 0) return;
+  auto needs = [&](std::size_t i) {
+    if (p.wall_set[i] != kNoWallSet) return false;
+    for (std::size_t k = 0; k < bodies; ++k)
+      if (!culled(state, turned, cull, i, k, bodies)) return true;
+    return false;
+  };
+  std::vector<std::uint32_t>& first = state.block_new_sets;
+  const std::size_t blocks = reduce_block_count(n);
+  first.assign(blocks + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
+    std::uint32_t count = 0;
+    for (std::size_t i = b * kReduceBlock; i < std::min(n, (b + 1) * kReduceBlock); ++i) count += needs(i);
+    first[b + 1] = count;
+  }
+  for (std::size_t b = 0; b < blocks; ++b) first[b + 1] += first[b];
+  if (first[blocks] == 0) return;
+  const std::size_t old_size = p.wall_pool.size();
+  p.wall_pool.resize(old_size + first[blocks]);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
+    std::uint32_t next = static_cast<std::uint32_t>(old_size + first[b]);
+    for (std::size_t i = b * kReduceBlock; i < std::min(n, (b + 1) * kReduceBlock); ++i)
+      if (needs(i)) p.wall_set[i] = next++;
+  }
+}
+
 void wall_forces(const Model& model, State& state) {
   ParticleStore& p = state.particles;
-  const ParticleView view = view_of(p);
   const std::size_t n = p.size();
   const std::size_t bodies = model.bodies.size();
   const double dt = model.time_step;
@@ -205,6 +245,8 @@ void wall_forces(const Model& model, State& state) {
   const bool cull = model.neighbor.wall_cull && bodies <= 64 && state.cull_budget.size() == n * bodies;
   for (std::size_t k = 0; cull && k < bodies; ++k)
     turned[k] = std::fabs(model.bodies[k].motion.angle_at(state.time) - state.cull_angle[k]);
+  provide_wall_sets(model, state, turned, cull);
+  const ParticleView view = view_of(p);  // after the pool has grown
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     BlockDiagnostics& diag = state.block_diagnostics[b];
@@ -215,11 +257,12 @@ void wall_forces(const Model& model, State& state) {
       WallTerms t;
       for (std::size_t k = 0; k < bodies; ++k) {
         const Body& body = model.bodies[k];
-        if (cull && turned[k] < state.cull_budget[i * bodies + k]) {
+        if (culled(state, turned, cull, i, k, bodies)) {
           // Out of reach: exactly what sampling would find (no contact, no history).
           std::uint8_t& was_culled = state.culled_last[i * bodies + k];
-          for (unsigned s = body.first_shape; !was_culled && s < body.first_shape + body.shape_count; ++s)
-            release_wall_slot(p.wall_slots[i], static_cast<std::int16_t>(s));
+          const bool has_set = p.wall_set[i] != kNoWallSet;
+          for (unsigned s = body.first_shape; has_set && !was_culled && s < body.first_shape + body.shape_count; ++s)
+            release_wall_slot(p.wall_pool[p.wall_set[i]], static_cast<std::int16_t>(s));
           was_culled = 1;
           ++diag.culled_wall_tests;
           continue;
@@ -422,7 +465,9 @@ void keep_neighbors(const Model& model, State& state, double moved) {
   const RebuildOutcome rebuilt =
       maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
                          model.neighbor.resort_every, state.rebuilds, moved);
-  if (rebuilt.rebuilt && model.neighbor.wall_cull) measure_cull_budget(model, state);
+  if (!rebuilt.rebuilt) return;
+  state.particles.compact_wall_sets();
+  if (model.neighbor.wall_cull) measure_cull_budget(model, state);
 }
 
 void rebuild_neighbors(const Model& model, State& state) { keep_neighbors(model, state, INFINITY); }

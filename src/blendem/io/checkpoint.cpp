@@ -107,11 +107,15 @@ void write_checkpoint(const std::string& path, const State& state, std::uint64_t
   w.put_array(p.force);
   w.put_array(p.torque);
   // Field by field: the struct's padding would make the file's bytes vary.
-  std::vector<std::int32_t> slot_shape(p.wall_slots.size() * kWallSlots);
+  // Four slots for every bead, whether it holds a set or not.
+  std::vector<std::int32_t> slot_shape(p.size() * kWallSlots);
   std::vector<Vec3> slot_spring(slot_shape.size());
-  for (std::size_t k = 0; k < slot_shape.size(); ++k) {
-    slot_shape[k] = p.wall_slots[k / kWallSlots].shape[k % kWallSlots];
-    slot_spring[k] = p.wall_slots[k / kWallSlots].spring[k % kWallSlots];
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const WallSlots slots = p.wall_slots_of(i);
+    for (int s = 0; s < kWallSlots; ++s) {
+      slot_shape[i * kWallSlots + s] = slots.shape[s];
+      slot_spring[i * kWallSlots + s] = slots.spring[s];
+    }
   }
   w.put_array(slot_shape);
   w.put_array(slot_spring);
@@ -220,12 +224,18 @@ void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& st
   std::vector<Vec3> slot_spring;
   r.get_array(slot_shape, n * kWallSlots);
   r.get_array(slot_spring, n * kWallSlots);
-  p.wall_slots.resize(n);
-  for (std::size_t k = 0; k < slot_shape.size(); ++k) {
-    if (slot_shape[k] < kNoShape || slot_shape[k] >= static_cast<std::int32_t>(kMaxWallShapes))
-      throw InputError(path + ": corrupt checkpoint (wall slot)");
-    p.wall_slots[k / kWallSlots].shape[k % kWallSlots] = static_cast<std::int16_t>(slot_shape[k]);
-    p.wall_slots[k / kWallSlots].spring[k % kWallSlots] = slot_spring[k];
+  p.wall_set.assign(n, kNoWallSet);
+  p.wall_pool.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    WallSlots slots;
+    for (int s = 0; s < kWallSlots; ++s) {
+      const std::size_t k = i * kWallSlots + s;
+      if (slot_shape[k] < kNoShape || slot_shape[k] >= static_cast<std::int32_t>(kMaxWallShapes))
+        throw InputError(path + ": corrupt checkpoint (wall slot)");
+      slots.shape[s] = static_cast<std::int16_t>(slot_shape[k]);
+      slots.spring[s] = slot_spring[k];
+    }
+    p.set_wall_slots(i, slots);
   }
   NeighborList& list = s.neighbors;
   r.get(list.skin);

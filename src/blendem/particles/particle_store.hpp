@@ -25,7 +25,13 @@ inline constexpr std::size_t kMaxWallShapes = 32767;  // what a slot's tag holds
 struct WallSlots {
   std::int16_t shape[kWallSlots] = {kNoShape, kNoShape, kNoShape, kNoShape};  // global shape index, or kNoShape
   Vec3 spring[kWallSlots];                                                    // m, tangential displacement
+  bool empty() const {
+    for (std::int16_t s : shape)
+      if (s != kNoShape) return false;
+    return true;
+  }
 };
+inline constexpr std::uint32_t kNoWallSet = 0xFFFFFFFFu;  // a bead whose slots are all free
 
 struct ParticleStore {
   std::vector<std::uint32_t> id;      // stable identity, 0..N-1
@@ -38,9 +44,21 @@ struct ParticleStore {
   std::vector<Vec3> angular_velocity; // rad/s
   std::vector<Vec3> force;            // N, of the last force evaluation
   std::vector<Vec3> torque;           // N·m, of the last force evaluation
-  std::vector<WallSlots> wall_slots;
+  // Wall slots only for the beads that may touch a wall (the step gives a set
+  // to each bead it tests against a body; at each rebuild the free ones are
+  // dropped): bead i's are wall_pool[wall_set[i]], or all free (kNoWallSet).
+  std::vector<std::uint32_t> wall_set;
+  std::vector<WallSlots> wall_pool;
+  std::vector<WallSlots> wall_pool_spare;  // compact_wall_sets' second buffer, kept for reuse
 
   std::size_t size() const { return id.size(); }
+  WallSlots wall_slots_of(std::size_t i) const {
+    return wall_set[i] == kNoWallSet ? WallSlots{} : wall_pool[wall_set[i]];
+  }
+  // Sets bead i's slots (giving it a set when any is taken).
+  void set_wall_slots(std::size_t i, const WallSlots& slots);
+  // Drops the sets whose slots are all free and packs the others in bead order.
+  void compact_wall_sets();
   void resize(std::size_t n);
   // Reorders every array so that new index i holds what old index order[i] held.
   void apply_permutation(std::span<const std::uint32_t> order);
