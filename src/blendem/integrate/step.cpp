@@ -229,6 +229,7 @@ void provide_wall_sets(const Model& model, State& state, const double* turned, b
   p.wall_pool.resize(old_size + first[blocks]);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
+    if (first[b + 1] == first[b]) continue;  // most blocks, most steps
     std::uint32_t next = static_cast<std::uint32_t>(old_size + first[b]);
     for (std::size_t i = b * kReduceBlock; i < std::min(n, (b + 1) * kReduceBlock); ++i)
       if (needs(i)) p.wall_set[i] = next++;
