@@ -99,6 +99,10 @@ struct State {
   std::vector<BlockDiagnostics> block_diagnostics;
   std::vector<BodyLoad> block_loads;  // [block * body count + body]
   std::vector<std::uint32_t> block_new_sets;  // wall sets handed out a block, as offsets (blocks + 1)
+  // [block * body count + body]: the smallest cull budget of the block's beads
+  // without wall slots when it was last scanned (provide_wall_sets skips a
+  // block while every body has turned less); −∞ after each measure.
+  std::vector<float> block_cull_floor;
   PhaseTimers timers;
 };
 
@@ -107,7 +111,7 @@ inline std::size_t state_bytes(const State& s) {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return s.particles.bytes() + s.neighbors.bytes() + s.spring_carry.bytes() + s.grid.bytes() + held(s.poses) +
          held(s.loads) + held(s.cull_budget) + held(s.cull_angle) + held(s.cull_slack) + held(s.culled_last) +
-         held(s.block_diagnostics) + held(s.block_loads) + held(s.block_new_sets);
+         held(s.block_diagnostics) + held(s.block_loads) + held(s.block_new_sets) + held(s.block_cull_floor);
 }
 
 }  // namespace blendem

@@ -181,6 +181,9 @@ void measure_cull_budget(const Model& model, State& state) {
       state.cull_budget[i * bodies + k] = std::nextafter(static_cast<float>(budget), -INFINITY);
     }
   }
+  // New budgets: every block is scanned for wall sets at the next step, which
+  // takes its floor afresh (provide_wall_sets).
+  state.block_cull_floor.assign(reduce_block_count(n) * bodies, -INFINITY);
 }
 
 void prepare_wall_culling(const Model& model, State& state) {
@@ -217,10 +220,29 @@ void provide_wall_sets(const Model& model, State& state, const double* turned, b
   std::vector<std::uint32_t>& first = state.block_new_sets;
   const std::size_t blocks = reduce_block_count(n);
   first.assign(blocks + 1, 0);
+  // A block whose beads without slots are all out of reach (most, most steps)
+  // is not scanned: its floor says so. A scanned block's floor is taken
+  // afresh over the beads that stay without slots.
+  const bool floors = cull && state.block_cull_floor.size() == blocks * bodies;
+  auto settled = [&](std::size_t b) {
+    for (std::size_t k = 0; floors && k < bodies; ++k)
+      if (!(turned[k] < state.block_cull_floor[b * bodies + k])) return false;
+    return floors;
+  };
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     std::uint32_t count = 0;
-    for (std::size_t i = b * kReduceBlock; i < std::min(n, (b + 1) * kReduceBlock); ++i) count += needs(i);
+    if (!settled(b)) {
+      float* floor = floors ? state.block_cull_floor.data() + b * bodies : nullptr;
+      for (std::size_t k = 0; floor && k < bodies; ++k) floor[k] = INFINITY;
+      for (std::size_t i = b * kReduceBlock; i < std::min(n, (b + 1) * kReduceBlock); ++i) {
+        if (needs(i)) {
+          ++count;
+        } else if (floor && p.wall_set[i] == kNoWallSet) {
+          for (std::size_t k = 0; k < bodies; ++k) floor[k] = std::min(floor[k], state.cull_budget[i * bodies + k]);
+        }
+      }
+    }
     first[b + 1] = count;
   }
   for (std::size_t b = 0; b < blocks; ++b) first[b + 1] += first[b];
