@@ -80,7 +80,10 @@ ParticleView view_of(ParticleStore& p) {
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool same_bits(Vec3 a, Vec3 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z); }
 
-void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass mass, bool clamp, bool nominal) {
+// `uniform`: tell the kernel that every radius is the same when it is (as the
+// step does), which takes its one-radius path.
+void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass mass, bool clamp, bool nominal,
+                                bool uniform = true) {
   Setup s = random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp);
   const std::size_t n = s.particles.size();
   NeighborList scalar_list, slice_list;
@@ -94,6 +97,7 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   in.type_count = types;
   in.particle_damping_mass = mass == DampingMass::particle;
   in.nominal_masses = nominal;
+  in.uniform_radius = uniform && types == 1 && !polydisperse ? s.particles.radius[0] : 0;
   in.clamp_normal = clamp;
   in.dt = 1e-5;
   ASSERT_TRUE(load_slice_laws(in));
@@ -139,6 +143,9 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
 
 TEST(PairSlice, OneMaterialNominalMassesBitwiseAsScalar) {
   expect_slices_match_scalar(1, false, DampingMass::effective, true, true);
+}
+TEST(PairSlice, OneMaterialWithoutTheOneRadiusPathBitwiseAsScalar) {
+  expect_slices_match_scalar(1, false, DampingMass::effective, true, true, false);
 }
 TEST(PairSlice, PolydisperseEffectiveMassBitwiseAsScalar) {
   expect_slices_match_scalar(1, true, DampingMass::effective, true, false);

@@ -45,8 +45,10 @@ inline double masked(double v, std::uint64_t mask) {
 // The case's switches as template parameters, so that no select on a loop
 // invariant is left in the loop (GCC 12 does not vectorise it otherwise). With
 // one material the law index is 0 and the types are not read at all (16-bit
-// gathers do not exist); with nominal masses η is the law's.
-template <bool kOneType, bool kNominal, bool kParticleMass>
+// gathers do not exist); with nominal masses η is the law's. With one radius
+// for all (kUniform) the partner's is not read, and the deepest contact is
+// taken by its overlap and divided once a row (below).
+template <bool kOneType, bool kNominal, bool kParticleMass, bool kUniform = false>
 __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, std::uint32_t slice,
                                                          SliceSums& out) {
   constexpr std::uint32_t L = kSliceRows;
@@ -65,6 +67,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
   const double dt = in.dt;
   // The clamp as a floor (−∞: none), a select the lanes can take.
   const double fn_floor = in.clamp_normal ? 0.0 : -INFINITY;
+  const double R_all = in.uniform_radius;
 
   // The rows' own numbers, read once for the whole slice. A lane with no row
   // stands for the slice's first row; all its slots are padding.
@@ -94,7 +97,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       // than 2³¹ slots long before).
       const std::int32_t i = own[l], j = static_cast<std::int32_t>(partners[l]);
       const std::int32_t j3 = 3 * j;
-      const double Ri = Ri_[l], Rj = radius[j];
+      const double Ri = Ri_[l], Rj = kUniform ? R_all : radius[j];
       const double dx = xi_[l] - pos[j3], dy = yi_[l] - pos[j3 + 1], dz = zi_[l] - pos[j3 + 2];
       const double reach = Ri + Rj;
       const double dist2 = dx * dx + dy * dy + dz * dz;
@@ -169,8 +172,12 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       tx[l] += masked(ay * ftz - az * fty, mask);
       ty[l] += masked(az * ftx - ax * ftz, mask);
       tz[l] += masked(ax * fty - ay * ftx, mask);
+      // Uniform radii: the overlap itself, its division deferred. Rounding is
+      // monotonic, so the largest overlap over the same divisor gives the
+      // same largest fraction, bit for bit; only between two overlaps whose
+      // fractions round alike may the partner named differ (a diagnostic).
       const double smaller = Ri < Rj ? Ri : Rj;
-      const double fraction = touching ? overlap / (2.0 * smaller) : -1.0;
+      const double fraction = touching ? (kUniform ? overlap : overlap / (2.0 * smaller)) : -1.0;
       contacts[l] += fraction >= 0;
       const bool deeper = fraction > deepest[l];
       const std::uint32_t take = 0u - static_cast<std::uint32_t>(deeper);
@@ -181,7 +188,8 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
   for (std::uint32_t l = 0; l < L; ++l) {
     out.fx[l] = fx[l], out.fy[l] = fy[l], out.fz[l] = fz[l];
     out.tx[l] = tx[l], out.ty[l] = ty[l], out.tz[l] = tz[l];
-    out.deepest[l] = deepest[l], out.contacts[l] = contacts[l], out.partner[l] = partner[l];
+    out.deepest[l] = kUniform ? deepest[l] / (2.0 * R_all) : deepest[l];
+    out.contacts[l] = contacts[l], out.partner[l] = partner[l];
   }
 }
 
@@ -190,6 +198,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
 BLENDEM_SIMD_CLONES
 void evaluate_pair_slice(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) {
   const bool one = in.type_count == 1, nominal = in.nominal_masses, mean = in.particle_damping_mass;
+  if (one && nominal && in.uniform_radius > 0) return evaluate_rows<true, true, false, true>(in, slice, out);
   if (one && nominal) return evaluate_rows<true, true, false>(in, slice, out);
   if (one && mean) return evaluate_rows<true, false, true>(in, slice, out);
   if (one) return evaluate_rows<true, false, false>(in, slice, out);

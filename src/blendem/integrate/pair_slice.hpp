@@ -23,6 +23,7 @@ struct PairSliceIn {
   double stiffness[kSliceLaws], damping_factor[kSliceLaws], friction[kSliceLaws], nominal_damping[kSliceLaws];
   bool particle_damping_mass = false;
   bool nominal_masses = true;
+  double uniform_radius = 0;  // m, every particle's radius; 0 when they differ
   bool clamp_normal = true;
   double dt = 0;
 };

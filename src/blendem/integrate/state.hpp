@@ -81,6 +81,7 @@ struct State {
   StepDiagnostics diagnostics;    // of the last force evaluation
   bool initialized = false;
   bool nominal_masses = true;  // every particle has its material's mass (η precomputed)
+  double uniform_radius = 0;   // m, the radius every particle has; 0 when they differ
 
   // Wall culling (not checkpointed: rebuilt from the list's build positions on
   // resume): for each bead and body [i * body count + k], the turn of the body

@@ -114,6 +114,7 @@ void pair_forces(const Model& model, State& state) {
   in.type_count = static_cast<unsigned>(model.materials.count());
   in.particle_damping_mass = model.materials.damping_mass == DampingMass::particle;
   in.nominal_masses = state.nominal_masses;
+  in.uniform_radius = state.uniform_radius;
   in.clamp_normal = model.materials.clamp_normal;
   in.dt = model.time_step;
   const bool vectorised = load_slice_laws(in) && pair_slice_vectorised();
@@ -276,18 +277,21 @@ void wall_forces(const Model& model, State& state) {
     BodyLoad* loads = state.block_loads.data() + b * bodies;
     for (std::size_t k = 0; k < bodies; ++k) loads[k] = BodyLoad{};
     const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
+    std::uint64_t culled_tests = 0;
     for (std::size_t i = b * kReduceBlock; i < end; ++i) {
       WallTerms t;
       for (std::size_t k = 0; k < bodies; ++k) {
         const Body& body = model.bodies[k];
         if (culled(state, turned, cull, i, k, bodies)) {
-          // Out of reach: exactly what sampling would find (no contact, no history).
+          // Out of reach: exactly what sampling would find (no contact, no
+          // history). Its slots are freed once; the flag is written only then.
+          ++culled_tests;
           std::uint8_t& was_culled = state.culled_last[i * bodies + k];
-          const bool has_set = p.wall_set[i] != kNoWallSet;
-          for (unsigned s = body.first_shape; has_set && !was_culled && s < body.first_shape + body.shape_count; ++s)
+          if (was_culled) continue;
+          for (unsigned s = body.first_shape; p.wall_set[i] != kNoWallSet && s < body.first_shape + body.shape_count;
+               ++s)
             release_wall_slot(p.wall_pool[p.wall_set[i]], static_cast<std::int16_t>(s));
           was_culled = 1;
-          ++diag.culled_wall_tests;
           continue;
         }
         if (cull) state.culled_last[i * bodies + k] = 0;
@@ -295,6 +299,10 @@ void wall_forces(const Model& model, State& state) {
                        body.shape_count, state.poses[k], body.motion.enabled, model.wall(k, p.type[i]),
                        state.nominal_masses, dt, t, loads[k]);
       }
+      // No contact leaves t at +0, and the pair phase's sums are never −0
+      // (a sum that starts at +0 cannot become −0): adding would change no
+      // bit, so most beads' force and torque are not written again.
+      if (t.contacts == 0) continue;
       p.force[i] += t.force;
       p.torque[i] += t.torque;
       diag.wall_contacts += t.contacts;
@@ -306,6 +314,7 @@ void wall_forces(const Model& model, State& state) {
         diag.max_overlap_with_wall = true;
       }
     }
+    diag.culled_wall_tests += culled_tests;
   }
 }
 
@@ -464,6 +473,9 @@ void prepare(const Model& model, State& state) {
   state.block_loads.assign(reduce_block_count(n) * model.bodies.size(), BodyLoad{});
   double max_radius = 0;
   for (double r : state.particles.radius) max_radius = std::max(max_radius, r);
+  state.uniform_radius = n > 0 ? state.particles.radius[0] : 0;
+  for (double r : state.particles.radius)
+    if (r != state.uniform_radius) state.uniform_radius = 0;
   state.grid.configure(model.domain_min, model.domain_max, 2 * max_radius + model.neighbor.skin);
   update_poses(model, state);
   prepare_wall_culling(model, state);
