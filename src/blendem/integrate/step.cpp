@@ -495,17 +495,18 @@ void resume(const Model& model, State& state) {
 
 // The list, rebuilt when `moved` (the largest displacement since its build)
 // asks for it, and the walls' cull budgets, which are measured at each build.
-void keep_neighbors(const Model& model, State& state, double moved) {
+// `forces_follow`: called within a step, whose forces come next at these positions.
+void keep_neighbors(const Model& model, State& state, double moved, bool forces_follow) {
   PhaseTimer t{state.timers, kPhaseNeighbor};
   const RebuildOutcome rebuilt =
       maintain_neighbors(state.particles, state.grid, state.neighbors, state.spring_carry, model.neighbor.skin,
-                         model.neighbor.resort_every, state.rebuilds, moved);
+                         model.neighbor.resort_every, state.rebuilds, moved, forces_follow);
   if (!rebuilt.rebuilt) return;
   state.particles.compact_wall_sets();
   if (model.neighbor.wall_cull) measure_cull_budget(model, state);
 }
 
-void rebuild_neighbors(const Model& model, State& state) { keep_neighbors(model, state, INFINITY); }
+void rebuild_neighbors(const Model& model, State& state) { keep_neighbors(model, state, INFINITY, false); }
 
 void initialize(const Model& model, State& state) {
   prepare(model, state);
@@ -526,7 +527,7 @@ void step(const Model& model, State& state) {
   ++state.step;
   state.time = static_cast<double>(state.step) * model.time_step;
   update_poses(model, state);
-  keep_neighbors(model, state, moved);
+  keep_neighbors(model, state, moved, true);
   compute_forces(model, state);
   {
     PhaseTimer t{state.timers, kPhaseIntegrate};

@@ -5,7 +5,8 @@
 namespace blendem {
 
 RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, SpringCarry& carry,
-                                  double skin, unsigned resort_every, std::uint64_t& rebuild_count, double moved) {
+                                  double skin, unsigned resort_every, std::uint64_t& rebuild_count, double moved,
+                                  bool forces_follow) {
   RebuildOutcome outcome;
   if (moved <= 0.5 * skin && list.built_at.size() == particles.size()) return outcome;
   outcome.rebuilt = true;
@@ -23,7 +24,7 @@ RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, Neig
     outcome.resorted = true;
   }
   collect_springs(list, carry);
-  build_neighbor_list(grid, particles.position, particles.radius, skin, old_index, carry, list);
+  build_neighbor_list(grid, particles.position, particles.radius, skin, old_index, carry, list, forces_follow);
   ++rebuild_count;
   return outcome;
 }

@@ -20,8 +20,10 @@ struct RebuildOutcome {
 // `carry`: when some particle has moved more than skin/2 since the build
 // (`moved`, the largest displacement: the drift measures it as it moves the
 // particles; INFINITY forces a rebuild). `rebuild_count` counts the rebuilds
-// so far and decides the re-sorts.
+// so far and decides the re-sorts. `forces_follow`: the forces are evaluated
+// next at these positions (build_neighbor_list's touching_only).
 RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, SpringCarry& carry,
-                                  double skin, unsigned resort_every, std::uint64_t& rebuild_count, double moved);
+                                  double skin, unsigned resort_every, std::uint64_t& rebuild_count, double moved,
+                                  bool forces_follow = false);
 
 }  // namespace blendem

@@ -1,6 +1,7 @@
 #include "blendem/neighbor/verlet_list.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <stdexcept>
 
 namespace blendem {
@@ -40,11 +41,107 @@ void for_each_candidate(const CellGrid& grid, Vec3 r, Visit&& visit) {
     }
 }
 
-// A row is gathered here before it is copied into the list, so that every
-// candidate is written and the accepted ones kept by advancing the count: no
-// branch on the distance test, and no write beyond the row's end in the list,
-// whose next row another thread may be writing.
-constexpr std::uint32_t kRowBuffer = 512;
+// The candidates of one cell's particles: the particles of the 3 × 3 × 3
+// cells around it in for_each_candidate's order, copied out once for all of
+// the cell's particles, so that each one's distance tests run over contiguous
+// arrays (SIMD) and the rows come out as for_each_candidate lists them.
+struct CellCandidates {
+  static constexpr std::uint32_t kMax = 1024;
+  std::uint32_t count = 0;
+  alignas(64) std::uint32_t index[kMax];
+  alignas(64) double x[kMax], y[kMax], z[kMax], r[kMax];
+};
+
+// Fills `c` for cell `cell`; false when the candidates do not fit (the caller
+// then visits them particle by particle).
+bool gather_candidates(const CellGrid& grid, std::size_t cell, std::span<const Vec3> positions,
+                       std::span<const double> radius, CellCandidates& c) {
+  const int cx = static_cast<int>(cell % grid.nx), cy = static_cast<int>(cell / grid.nx % grid.ny),
+            cz = static_cast<int>(cell / (static_cast<std::size_t>(grid.nx) * grid.ny));
+  const int x0 = std::max(0, cx - 1), x1 = std::min(grid.nx - 1, cx + 1);
+  c.count = 0;
+  for (int z = std::max(0, cz - 1); z <= std::min(grid.nz - 1, cz + 1); ++z)
+    for (int y = std::max(0, cy - 1); y <= std::min(grid.ny - 1, cy + 1); ++y) {
+      const std::size_t row = (static_cast<std::size_t>(z) * grid.ny + y) * grid.nx;
+      const std::uint32_t begin = grid.cell_start[row + x0], end = grid.cell_start[row + x1 + 1];
+      if (c.count + (end - begin) > CellCandidates::kMax) return false;
+      for (std::uint32_t k = begin; k < end; ++k) {
+        const std::uint32_t j = grid.particles[k];
+        c.index[c.count] = j;
+        c.x[c.count] = positions[j].x, c.y[c.count] = positions[j].y, c.z[c.count] = positions[j].z;
+        c.r[c.count] = radius[j];
+        ++c.count;
+      }
+    }
+  return true;
+}
+
+// Bit 0 of ok[q]: candidate q is particle i's neighbor (is_neighbor's test,
+// operation for operation); bit 1: the two touch, by the pair kernel's test.
+void mark_neighbors(const CellCandidates& c, std::uint32_t i, Vec3 ri, double Ri, double skin, std::uint8_t* ok) {
+#pragma omp simd
+  for (std::uint32_t q = 0; q < c.count; ++q) {
+    const double dx = ri.x - c.x[q], dy = ri.y - c.y[q], dz = ri.z - c.z[q];
+    const double contact = Ri + c.r[q], reach = contact + skin;
+    const double dist2 = dx * dx + dy * dy + dz * dz;
+    const int listed = (dist2 < reach * reach) & (c.index[q] != i);
+    ok[q] = static_cast<std::uint8_t>(listed | (listed & (dist2 < contact * contact)) << 1);
+  }
+}
+
+struct RowScratch {
+  CellCandidates cand;
+  alignas(64) std::uint8_t ok[CellCandidates::kMax];
+  alignas(64) std::uint32_t row[CellCandidates::kMax];
+  alignas(64) std::uint8_t touch[CellCandidates::kMax];
+  std::vector<std::uint32_t> long_row;  // for a cell whose candidates do not fit
+  std::vector<std::uint8_t> long_touch;
+};
+
+// Calls visit(i, row, touch, length) for every particle i, cell by cell (a
+// cell's particles share their candidates), on the calling threads: row[q] is
+// its q-th neighbor in for_each_candidate's order, touch[q] whether the two
+// touch (the pair kernel's test).
+template <class Visit>
+void for_each_row(const CellGrid& grid, std::span<const Vec3> positions, std::span<const double> radius, double skin,
+                  Visit&& visit) {
+  const std::ptrdiff_t cells = static_cast<std::ptrdiff_t>(grid.cell_count());
+#pragma omp parallel
+  {
+    const auto scratch = std::make_unique<RowScratch>();  // once a thread: 45 kB, too much for its stack
+    RowScratch& t = *scratch;
+#pragma omp for schedule(dynamic, 512)
+    for (std::ptrdiff_t cell = 0; cell < cells; ++cell) {
+      const std::uint32_t begin = grid.cell_start[cell], end = grid.cell_start[cell + 1];
+      if (begin == end) continue;
+      const bool gathered = gather_candidates(grid, static_cast<std::size_t>(cell), positions, radius, t.cand);
+      for (std::uint32_t k = begin; k < end; ++k) {
+        const std::uint32_t i = grid.particles[k];
+        if (gathered) {
+          mark_neighbors(t.cand, i, positions[i], radius[i], skin, t.ok);
+          std::uint32_t length = 0;
+          for (std::uint32_t q = 0; q < t.cand.count; ++q) {
+            t.row[length] = t.cand.index[q];
+            t.touch[length] = t.ok[q] >> 1;
+            length += t.ok[q] & 1;
+          }
+          visit(i, t.row, t.touch, length);
+          continue;
+        }
+        t.long_row.clear();
+        t.long_touch.clear();
+        for_each_candidate(grid, positions[i], [&](std::uint32_t j) {
+          const double contact = radius[i] + radius[j], reach = contact + skin;
+          const double dist2 = norm2(positions[i] - positions[j]);
+          if (i == j || !(dist2 < reach * reach)) return;
+          t.long_row.push_back(j);
+          t.long_touch.push_back(dist2 < contact * contact);
+        });
+        visit(i, t.long_row.data(), t.long_touch.data(), static_cast<std::uint32_t>(t.long_row.size()));
+      }
+    }
+  }
+}
 
 }  // namespace
 
@@ -177,104 +274,105 @@ void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint3
   pad_tail(list);
 }
 
+// Slice by slice, column by column, so that the slots are read in the order
+// they are stored; each lane's row comes out in its own order (k ascending),
+// as a row-by-row reading would give it.
 void collect_springs(const NeighborList& list, SpringCarry& carry) {
   if (list.slice_start.empty()) {
     carry.offsets.clear();
     return;
   }
   const std::size_t n = list.row_count();
-  const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+  const std::ptrdiff_t slices = static_cast<std::ptrdiff_t>(list.slice_count());
+  const double* springs = list.springs.data();
+  // Whether slot e (lane `lane` of its slice, row `row`) holds a live spring from its row's side.
+  auto live = [&](std::size_t e, std::uint32_t row) {
+    const std::size_t at = 3 * (e - e % kSliceRows) + e % kSliceRows;
+    const double sx = springs[at], sy = springs[at + kSliceRows], sz = springs[at + 2 * kSliceRows];
+    return list.neighbors[e] > row && sx * sx + sy * sy + sz * sz != 0;
+  };
   carry.offsets.assign(n + 1, 0);
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < sn; ++i) {
-    std::uint32_t live = 0;
-    for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
-      const std::size_t e = list.slot(i, k);
-      live += list.neighbors[e] > static_cast<std::uint32_t>(i) && norm2(list.spring(e)) != 0;
-    }
-    carry.offsets[i + 1] = live;
+  for (std::ptrdiff_t s = 0; s < slices; ++s) {
+    const std::size_t base = list.slice_start[s];
+    const std::uint32_t width = (list.slice_start[s + 1] - list.slice_start[s]) / kSliceRows;
+    std::uint32_t count[kSliceRows] = {};
+    for (std::uint32_t k = 0; k < width; ++k)
+      for (std::uint32_t l = 0; l < kSliceRows; ++l) {
+        const std::uint32_t row = list.lane_row[s * kSliceRows + l];
+        count[l] += row != kNoRow && live(base + k * kSliceRows + l, row);
+      }
+    for (std::uint32_t l = 0; l < kSliceRows; ++l)
+      if (list.lane_row[s * kSliceRows + l] != kNoRow) carry.offsets[list.lane_row[s * kSliceRows + l] + 1] = count[l];
   }
   for (std::size_t i = 0; i < n; ++i) carry.offsets[i + 1] += carry.offsets[i];
   size_for_reuse(carry.partner, carry.offsets[n]);
   size_for_reuse(carry.spring, carry.offsets[n]);
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < sn; ++i) {
-    std::uint32_t c = carry.offsets[i];
-    for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
-      const std::size_t e = list.slot(i, k);
-      const Vec3 s = list.spring(e);
-      if (list.neighbors[e] > static_cast<std::uint32_t>(i) && norm2(s) != 0) {
-        carry.partner[c] = list.neighbors[e];
-        carry.spring[c] = s;
-        ++c;
-      }
+  for (std::ptrdiff_t s = 0; s < slices; ++s) {
+    const std::size_t base = list.slice_start[s];
+    const std::uint32_t width = (list.slice_start[s + 1] - list.slice_start[s]) / kSliceRows;
+    std::uint32_t next[kSliceRows];
+    for (std::uint32_t l = 0; l < kSliceRows; ++l) {
+      const std::uint32_t row = list.lane_row[s * kSliceRows + l];
+      next[l] = row != kNoRow ? carry.offsets[row] : 0;
     }
+    for (std::uint32_t k = 0; k < width; ++k)
+      for (std::uint32_t l = 0; l < kSliceRows; ++l) {
+        const std::uint32_t row = list.lane_row[s * kSliceRows + l];
+        const std::size_t e = base + k * kSliceRows + l;
+        if (row == kNoRow || !live(e, row)) continue;
+        carry.partner[next[l]] = list.neighbors[e];
+        carry.spring[next[l]] = list.spring(e);
+        ++next[l];
+      }
   }
 }
 
 void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, std::span<const double> radius,
                          double skin, std::span<const std::uint32_t> old_index, const SpringCarry& carry,
-                         NeighborList& list) {
+                         NeighborList& list, bool touching_only) {
   const std::size_t n = positions.size();
-  const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
   list.skin = skin;
   list.row_length.resize(n);
 
-  auto is_neighbor = [&](std::size_t i, std::size_t j) {
-    if (i == j) return false;
-    const double reach = radius[i] + radius[j] + skin;
-    return norm2(positions[i] - positions[j]) < reach * reach;
-  };
-
-#pragma omp parallel for schedule(dynamic, 1024)
-  for (std::ptrdiff_t i = 0; i < sn; ++i) {
-    std::uint32_t count = 0;
-    for_each_candidate(grid, positions[i], [&](std::uint32_t j) { count += is_neighbor(i, j); });
-    list.row_length[i] = count;
-  }
+  for_each_row(grid, positions, radius, skin,
+               [&](std::uint32_t i, const std::uint32_t*, const std::uint8_t*, std::uint32_t length) {
+                 list.row_length[i] = length;
+               });
   lay_out_slices(list);
   zero_springs(list);
 
   const bool has_history = carry.offsets.size() == n + 1;
   auto old_of = [&](std::uint32_t j) { return old_index.empty() ? j : old_index[j]; };
-  // Chunks of whole windows, so that threads seldom write into one slice's lines.
-  static_assert(1024 % kLaneWindow == 0);
-#pragma omp parallel for schedule(dynamic, 1024)
-  for (std::ptrdiff_t i = 0; i < sn; ++i) {
+  // Row i's entries (its partners `row[0 .. length)`) and their springs; with
+  // `touching_only`, only the entries whose `touch` is set take theirs.
+  auto fill_row = [&](std::uint32_t i, const std::uint32_t* row, const std::uint8_t* touch) {
     const std::uint32_t length = list.row_length[i];
     pad_lane(list, list.row_lane[i]);
     std::uint32_t* const slots = list.neighbors.data() + list.slot(i, 0);
-    if (length < kRowBuffer) {
-      std::uint32_t row[kRowBuffer];
-      std::uint32_t k = 0;
-      for_each_candidate(grid, positions[i], [&](std::uint32_t j) {
-        row[k] = j;
-        k += is_neighbor(i, j);
-        k = std::min(k, kRowBuffer - 1);  // never reached: the count pass bounds k by the length
-      });
-      for (std::uint32_t q = 0; q < length; ++q) slots[q * kSliceRows] = row[q];
-    } else {
-      std::uint32_t k = 0;
-      for_each_candidate(grid, positions[i], [&](std::uint32_t j) {
-        if (is_neighbor(i, j)) slots[kSliceRows * k++] = j;
-      });
-    }
-    if (!has_history) continue;
+    for (std::uint32_t q = 0; q < length; ++q) slots[q * kSliceRows] = row[q];
+    if (!has_history) return;
     // Each entry takes the live spring of its pair, if there was one (a pair
     // listed then and out of reach now loses it, as it would have opened); the
     // carry holds it from the lower old index's side.
-    const std::uint32_t old_i = old_of(static_cast<std::uint32_t>(i));
+    const std::uint32_t old_i = old_of(i);
     for (std::uint32_t q = 0; q < length; ++q) {
-      const std::uint32_t old_j = old_of(slots[q * kSliceRows]);
+      if (touching_only && !touch[q]) continue;
+      const std::uint32_t old_j = old_of(row[q]);
       const bool own_side = old_i < old_j;
-      const std::uint32_t row = own_side ? old_i : old_j, partner = own_side ? old_j : old_i;
-      for (std::uint32_t p = carry.offsets[row]; p < carry.offsets[row + 1]; ++p)
+      const std::uint32_t owner = own_side ? old_i : old_j, partner = own_side ? old_j : old_i;
+      for (std::uint32_t p = carry.offsets[owner]; p < carry.offsets[owner + 1]; ++p)
         if (carry.partner[p] == partner) {
           set_spring(list.springs.data(), list.slot(i, q), own_side ? carry.spring[p] : mirrored(carry.spring[p]));
           break;
         }
     }
-  }
+  };
+  for_each_row(grid, positions, radius, skin,
+               [&](std::uint32_t i, const std::uint32_t* row, const std::uint8_t* touch, std::uint32_t) {
+                 fill_row(i, row, touch);
+               });
   pad_tail(list);
   list.built_at.assign(positions.begin(), positions.end());
 }

@@ -109,9 +109,12 @@ void collect_springs(const NeighborList& list, SpringCarry& carry);
 // gap is below `skin`), reusing its arrays. The springs of `carry` are carried
 // to the new entries of the same pairs; `old_index[i]` is the index that
 // particle i had when they were collected (identity when empty: the particles
-// were not re-sorted in between).
+// were not re-sorted in between). With `touching_only` the caller promises
+// that the next force evaluation is at these positions, which zeroes the
+// springs of the pairs apart: then only touching pairs look theirs up (the
+// kernel's own test, so the results are the same bit for bit).
 void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, std::span<const double> radius,
                          double skin, std::span<const std::uint32_t> old_index, const SpringCarry& carry,
-                         NeighborList& list);
+                         NeighborList& list, bool touching_only = false);
 
 }  // namespace blendem
