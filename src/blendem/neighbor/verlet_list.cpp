@@ -284,12 +284,10 @@ void collect_springs(const NeighborList& list, SpringCarry& carry) {
   }
   const std::size_t n = list.row_count();
   const std::ptrdiff_t slices = static_cast<std::ptrdiff_t>(list.slice_count());
-  const double* springs = list.springs.data();
-  // Whether slot e (lane `lane` of its slice, row `row`) holds a live spring from its row's side.
+  // Whether slot e of row `row` holds a live spring that the row's side keeps
+  // (padding lists the row itself, so it never does).
   auto live = [&](std::size_t e, std::uint32_t row) {
-    const std::size_t at = 3 * (e - e % kSliceRows) + e % kSliceRows;
-    const double sx = springs[at], sy = springs[at + kSliceRows], sz = springs[at + 2 * kSliceRows];
-    return list.neighbors[e] > row && sx * sx + sy * sy + sz * sz != 0;
+    return list.neighbors[e] > row && norm2(list.spring(e)) != 0;
   };
   carry.offsets.assign(n + 1, 0);
 #pragma omp parallel for schedule(static)
