@@ -33,6 +33,11 @@ add_test(NAME study_runner
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study/study_runner.py $<TARGET_FILE:blendem>
                  ${CMAKE_CURRENT_BINARY_DIR}/study-work)
 
+# `blendem bench` on a small bed: its figures, in print and JSON.
+add_test(NAME bench_output
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_output.py $<TARGET_FILE:blendem>
+                 ${CMAKE_CURRENT_BINARY_DIR}/bench-work)
+
 # A fixed case's series and indices against golden files, to round-off.
 add_test(NAME regression_fixed_case
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/compare.py $<TARGET_FILE:blendem>

@@ -116,6 +116,14 @@ int bench_command(const BenchOptions& options) {
   std::printf("  s per step            %.4g\n", wall / options.steps);
   std::printf("  bytes per particle    %.0f (%.0f with the walls' %.1f MB of SDF grids)\n", bytes / n,
               (bytes + wall_bytes) / n, wall_bytes / 1e6);
+  // Where the bytes are: the particle arrays, the list, the springs carried
+  // through rebuilds, and the rest (grid, culling, per-block scratch).
+  const double part_particles = static_cast<double>(state.particles.bytes()) / n;
+  const double part_list = static_cast<double>(state.neighbors.bytes()) / n;
+  const double part_carry = static_cast<double>(state.spring_carry.bytes()) / n;
+  const double part_rest = bytes / n - part_particles - part_list - part_carry;
+  std::printf("    of which particles %.0f, neighbor list %.0f, spring carry %.0f, grid and the rest %.0f\n",
+              part_particles, part_list, part_carry, part_rest);
   std::printf("  contacts per particle %.2f particle-particle + %.3f wall (neighbor entries %.2f)\n", coordination,
               wall_contacts, state.neighbors.entry_count() / n);
   std::printf("  list rebuilds         %llu\n", static_cast<unsigned long long>(state.rebuilds - rebuilds_before));
@@ -128,6 +136,8 @@ int bench_command(const BenchOptions& options) {
                         {"bytes_per_particle", bytes / n},
                         {"bytes_per_particle_with_walls", (bytes + wall_bytes) / n},
                         {"contacts_per_particle", coordination}};
+  out["bytes_per_particle_by_part"] = {
+      {"particles", part_particles}, {"neighbor_list", part_list}, {"spring_carry", part_carry}, {"rest", part_rest}};
   std::printf("  phases (s per step, share):\n");
   double phase_total = 0;
   for (double s : state.timers.seconds) phase_total += s;

@@ -1,0 +1,42 @@
+#!/usr/bin/python3
+"""`blendem bench` on a small bed: the figures it prints and writes as JSON,
+and the memory split by part, whose parts must add up to the total.
+
+usage: bench_output.py BLENDEM_EXE WORK_DIR
+"""
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+exe, work = sys.argv[1], sys.argv[2]
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+out_json = os.path.join(work, "bench.json")
+run = subprocess.run([exe, "bench", "-n", "2000", "-s", "3", "-t", "1", "--cache", os.path.join(work, "cache"),
+                      "--json", out_json], capture_output=True, text=True, check=True)
+failures = []
+for needle in ("particle-steps/s", "bytes per particle", "of which particles", "phases (s per step, share)"):
+    if needle not in run.stdout:
+        failures.append(f"stdout lacks '{needle}'")
+figures = json.load(open(out_json))
+for key in ("particle_steps_per_s", "bytes_per_particle", "bytes_per_particle_by_part", "phase_seconds_per_step",
+            "analysis_seconds", "vtk_snapshot_seconds"):
+    if key not in figures:
+        failures.append(f"JSON lacks '{key}'")
+if not failures:
+    parts = figures["bytes_per_particle_by_part"]
+    total = sum(parts.values())
+    if not math.isclose(total, figures["bytes_per_particle"], rel_tol=1e-9):
+        failures.append(f"parts add up to {total}, total {figures['bytes_per_particle']}")
+    for name in ("particles", "neighbor_list", "spring_carry"):
+        if not parts.get(name, 0) > 0:
+            failures.append(f"part '{name}' is {parts.get(name)}")
+    # Particle arrays alone: id, type, radius, 1/m, 1/I, five Vec3 and the wall-set index.
+    if not 4 + 2 + 3 * 8 + 5 * 24 + 4 <= parts["particles"] < 400:
+        failures.append(f"particle arrays {parts['particles']} bytes a bead")
+for f in failures:
+    print(f)
+sys.exit(1 if failures else 0)
