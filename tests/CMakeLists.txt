@@ -33,6 +33,11 @@ add_test(NAME study_runner
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study/study_runner.py $<TARGET_FILE:blendem>
                  ${CMAKE_CURRENT_BINARY_DIR}/study-work)
 
+# A coarse-grained case against the plain case of its coarse beads, byte for byte.
+add_test(NAME coarse_grain_equivalence
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/coarse_grain/equivalence.py $<TARGET_FILE:blendem>
+                 ${CMAKE_CURRENT_BINARY_DIR}/coarse-grain-work)
+
 # `blendem bench` on a small bed: its figures, in print and JSON.
 add_test(NAME bench_output
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_output.py $<TARGET_FILE:blendem>
