@@ -76,7 +76,7 @@ std::string to_string(Dimension d) {
     if (p == 0) return;
     if (!out.empty()) out += "·";
     out += name;
-    if (p != 1) out += "^" + std::to_string(p);
+    if (p != 1) out += '^' + std::to_string(p);
   };
   part("kg", d.mass);
   part("m", d.length);

@@ -78,7 +78,7 @@ TriangleMesh read_ascii(const std::string& path, const std::string& text, double
     std::istringstream words(line);
     std::string word;
     if (!(words >> word)) continue;
-    const std::string where = ":" + std::to_string(line_no);
+    const std::string where = ':' + std::to_string(line_no);
     if (word == "solid") {
       in_solid = true;
     } else if (word == "vertex") {

@@ -56,7 +56,7 @@ std::string base64(const std::string& bytes) {
 HtmlPage::HtmlPage(std::string title) : title_(std::move(title)) {}
 
 void HtmlPage::heading(const std::string& text, int level) {
-  const std::string tag = "h" + std::to_string(level);
+  const std::string tag = 'h' + std::to_string(level);
   body_ += "<" + tag + ">" + html_escape(text) + "</" + tag + ">\n";
 }
 
