@@ -472,10 +472,11 @@ void prepare(const Model& model, State& state) {
   state.block_diagnostics.assign(reduce_block_count(n), BlockDiagnostics{});
   state.block_loads.assign(reduce_block_count(n) * model.bodies.size(), BodyLoad{});
   double max_radius = 0;
-  for (double r : state.particles.radius) max_radius = std::max(max_radius, r);
   state.uniform_radius = n > 0 ? state.particles.radius[0] : 0;
-  for (double r : state.particles.radius)
+  for (double r : state.particles.radius) {
+    max_radius = std::max(max_radius, r);
     if (r != state.uniform_radius) state.uniform_radius = 0;
+  }
   state.grid.configure(model.domain_min, model.domain_max, 2 * max_radius + model.neighbor.skin);
   update_poses(model, state);
   prepare_wall_culling(model, state);

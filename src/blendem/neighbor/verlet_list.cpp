@@ -45,6 +45,8 @@ void for_each_candidate(const CellGrid& grid, Vec3 r, Visit&& visit) {
 // cells around it in for_each_candidate's order, copied out once for all of
 // the cell's particles, so that each one's distance tests run over contiguous
 // arrays (SIMD) and the rows come out as for_each_candidate lists them.
+// Fixed arrays rather than vectors grown to fit: with vectors (no fallback
+// path) the mixer's neighbor phase measured 5-7% slower.
 struct CellCandidates {
   static constexpr std::uint32_t kMax = 1024;
   std::uint32_t count = 0;
