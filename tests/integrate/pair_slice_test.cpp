@@ -1,7 +1,9 @@
-// The slice (SIMD) pair kernel against the scalar one, bit for bit: random
-// beads packed tight enough that most listed pairs touch, random velocities,
-// spins and springs (some long enough to slide), every switch of the law, and
-// a particle count that leaves the last slice part empty.
+// The slice (SIMD) pair kernel against the scalar one, bit for bit, and both
+// against every pair evaluated from each of its sides (Newton's third law
+// kept by the reactions): random beads packed tight enough that most listed
+// pairs touch, random velocities, spins and springs (some long enough to
+// slide), every switch of the law, and a particle count that leaves the last
+// slice part empty.
 #include "blendem/integrate/pair_slice.hpp"
 
 #include <gtest/gtest.h>
@@ -52,10 +54,10 @@ Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool cla
     p.velocity[i] = {0.2 * u(rng), 0.2 * u(rng), 0.2 * u(rng)};
     p.angular_velocity[i] = {300 * u(rng), 300 * u(rng), 300 * u(rng)};
   }
-  // Every pair closer than the sum of radii plus a skin, listed from both sides.
+  // Every pair closer than the sum of radii plus a skin, listed once, from the
+  // lower index.
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < n; ++j) {
-      if (i == j) continue;
+    for (std::size_t j = i + 1; j < n; ++j) {
       const double reach = p.radius[i] + p.radius[j] + 0.3e-3;
       if (norm2(p.position[i] - p.position[j]) >= reach * reach) continue;
       s.neighbors.push_back(static_cast<std::uint32_t>(j));
@@ -102,33 +104,43 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   in.dt = 1e-5;
   ASSERT_TRUE(load_slice_laws(in));
 
-  // The scalar kernel, row by row.
-  std::vector<PairTerms> expected(n);
-  const ListView scalar_view = scalar_list.view();
-  for (std::size_t i = 0; i < n; ++i)
-    expected[i] = pair_forces_of(static_cast<std::uint32_t>(i), in.particles, scalar_view, in.laws, types,
-                                 in.particle_damping_mass, nominal, in.dt);
-
+  // The scalar slices, on a copy of the particles (their forces are written).
+  ParticleStore scalar_particles = s.particles;
+  PairSliceIn scalar_in = in;
+  scalar_in.particles = view_of(scalar_particles);
+  scalar_in.list = scalar_list.view();
   // The slices, each lane a row.
   in.list = slice_list.view();
-  SliceSums out;
+  SliceSums out, expected;
   std::size_t contacts = 0, apart = 0;
   std::vector<int> seen(n, 0);
   for (std::uint32_t slice = 0; slice < slice_list.slice_count(); ++slice) {
+    evaluate_pair_slice_scalar(scalar_in, slice, expected);
     evaluate_pair_slice(in, slice, out);
     for (std::uint32_t l = 0; l < kSliceRows; ++l) {
       const std::uint32_t r = slice_list.lane_row[slice * kSliceRows + l];
       if (r == kNoRow) continue;
       ++seen[r];
-      EXPECT_TRUE(same_bits(Vec3{out.fx[l], out.fy[l], out.fz[l]}, expected[r].force)) << "row " << r;
-      EXPECT_TRUE(same_bits(Vec3{out.tx[l], out.ty[l], out.tz[l]}, expected[r].torque)) << "row " << r;
-      EXPECT_EQ(out.contacts[l], expected[r].contacts) << "row " << r;
-      EXPECT_TRUE(same_bits(out.deepest[l], expected[r].max_overlap_fraction)) << "row " << r;
-      EXPECT_EQ(out.partner[l], expected[r].max_overlap_partner) << "row " << r;
+      EXPECT_TRUE(same_bits(Vec3{out.fx[l], out.fy[l], out.fz[l]},
+                            Vec3{expected.fx[l], expected.fy[l], expected.fz[l]})) << "row " << r;
+      EXPECT_TRUE(same_bits(Vec3{out.tx[l], out.ty[l], out.tz[l]},
+                            Vec3{expected.tx[l], expected.ty[l], expected.tz[l]})) << "row " << r;
+      EXPECT_EQ(out.contacts[l], expected.contacts[l]) << "row " << r;
+      EXPECT_TRUE(same_bits(out.deepest[l], expected.deepest[l])) << "row " << r;
+      EXPECT_EQ(out.partner[l], expected.partner[l]) << "row " << r;
       contacts += out.contacts[l];
+      // The rows' own sums on top of the reactions, as the step adds them.
+      s.particles.force[r] += Vec3{out.fx[l], out.fy[l], out.fz[l]};
+      s.particles.torque[r] += Vec3{out.tx[l], out.ty[l], out.tz[l]};
+      scalar_particles.force[r] += Vec3{expected.fx[l], expected.fy[l], expected.fz[l]};
+      scalar_particles.torque[r] += Vec3{expected.tx[l], expected.ty[l], expected.tz[l]};
     }
   }
   for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(seen[i], 1) << "row " << i << " in a lane once";
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_TRUE(same_bits(s.particles.force[i], scalar_particles.force[i])) << "force " << i;
+    EXPECT_TRUE(same_bits(s.particles.torque[i], scalar_particles.torque[i])) << "torque " << i;
+  }
   // Every slot's spring, padding included (which stays zero).
   ASSERT_EQ(slice_list.springs.size(), scalar_list.springs.size());
   for (std::size_t k = 0; k < slice_list.springs.size(); ++k)
@@ -139,6 +151,40 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   // Both sides of the contact test are exercised.
   EXPECT_GT(contacts, s.neighbors.size() / 2);
   EXPECT_GT(apart, 0u);
+
+  // Each pair from both of its sides, with its own copy of the spring (the
+  // partner's the exact negative): each particle's total, summed in another
+  // order, must agree to round-off with the half list's own sums and reactions.
+  Setup fresh = random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp);
+  std::vector<std::uint32_t> both_offsets{0}, both_neighbors;
+  std::vector<Vec3> both_springs;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::uint32_t e = fresh.offsets[std::min(i, j)]; e < fresh.offsets[std::min(i, j) + 1]; ++e)
+        if (fresh.neighbors[e] == std::max(i, j) && i != j) {
+          both_neighbors.push_back(static_cast<std::uint32_t>(j));
+          both_springs.push_back(i < j ? fresh.springs[e] : -fresh.springs[e]);
+        }
+    both_offsets.push_back(static_cast<std::uint32_t>(both_neighbors.size()));
+  }
+  NeighborList both;
+  set_rows(both_offsets, both_neighbors, both_springs, both);
+  const ListView both_view = both.view();
+  const ParticleView pv = view_of(fresh.particles);
+  double worst = 0, scale = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 f, t;
+    for (std::uint32_t k = 0; k < both.row_length[i]; ++k) {
+      const std::size_t e = both.slot(i, k);
+      const PairContact c = pair_contact_of(static_cast<std::uint32_t>(i), both.neighbors[e], e, pv, both_view,
+                                            in.laws, types, in.particle_damping_mass, nominal, in.dt);
+      if (c.touching) f += c.force, t += c.torque;
+    }
+    worst = std::max({worst, norm(f - s.particles.force[i]), 1e-3 * norm(t - s.particles.torque[i])});
+    scale = std::max(scale, norm(f));
+  }
+  EXPECT_GT(scale, 0.01);  // newtons: the contacts are real
+  EXPECT_LT(worst, 1e-12 * scale);
 }
 
 TEST(PairSlice, OneMaterialNominalMassesBitwiseAsScalar) {

@@ -124,7 +124,7 @@ int bench_command(const BenchOptions& options) {
   const double part_rest = bytes / n - part_particles - part_list - part_carry;
   std::printf("    of which particles %.0f, neighbor list %.0f, spring carry %.0f, grid and the rest %.0f\n",
               part_particles, part_list, part_carry, part_rest);
-  std::printf("  contacts per particle %.2f particle-particle + %.3f wall (neighbor entries %.2f)\n", coordination,
+  std::printf("  contacts per particle %.2f particle-particle + %.3f wall (listed pairs %.2f a bead, each once)\n", coordination,
               wall_contacts, state.neighbors.entry_count() / n);
   std::printf("  list rebuilds         %llu\n", static_cast<unsigned long long>(state.rebuilds - rebuilds_before));
   nlohmann::json out = {{"version", kVersion},

@@ -28,59 +28,52 @@ struct ParticleView {
   WallSlots* __restrict wall_pool;
 };
 
-struct PairTerms {
-  Vec3 force, torque;
-  std::uint32_t contacts = 0;
-  double max_overlap_fraction = 0;
-  std::uint32_t max_overlap_partner = 0;  // array index of the partner in the deepest contact
+// One pair's contact, seen from row i (the pair's entry lists partner j > i).
+struct PairContact {
+  bool touching = false;
+  Vec3 force;            // on i; j takes −force
+  Vec3 torque;           // on i
+  Vec3 partner_torque;   // on j
+  double overlap_fraction = -1;  // of the smaller diameter; −1 when apart
 };
 
-// Sum of the contacts of particle i with its listed partners.
-// With `nominal_masses` every particle has its material's mass, and η comes
-// precomputed from the law.
-BLENDEM_HD inline PairTerms pair_forces_of(std::uint32_t i, const ParticleView& p, const ListView& list,
-                                           const ContactLaw* __restrict pair_law, unsigned type_count,
-                                           bool particle_damping_mass, bool nominal_masses, double dt) {
-  PairTerms out;
-  const Vec3 ri = p.position[i];
-  const double Ri = p.radius[i];
-  const Vec3 vi = p.velocity[i];
-  const Vec3 wi = p.angular_velocity[i];
-  for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
-    const std::size_t e = slot_of(list.row_lane, list.slice_start, i, k);
-    const std::uint32_t j = list.neighbors[e];
-    const Vec3 d = ri - p.position[j];
-    const double Rj = p.radius[j];
-    const double reach = Ri + Rj;
-    const double dist2 = norm2(d);
-    if (dist2 >= reach * reach) {
-      set_spring(list.springs, e, Vec3{});  // the contact opened: forget its history
-      continue;
-    }
-    const double dist = std::sqrt(dist2);
-    const Vec3 n = (1.0 / dist) * d;
-    ContactGeometry g;
-    g.normal = n;
-    g.overlap = reach - dist;
-    g.relative_velocity = (vi + cross(wi, -Ri * n)) - (p.velocity[j] + cross(p.angular_velocity[j], Rj * n));
-    const ContactLaw& law = pair_law[p.type[i] * type_count + p.type[j]];
-    if (nominal_masses)
-      g.damping = law.nominal_damping;
-    else
-      g.damping = damping_coefficient(law, particle_damping_mass ? 0.5 * (1.0 / p.inv_mass[i] + 1.0 / p.inv_mass[j])
-                                                                 : 1.0 / (p.inv_mass[i] + p.inv_mass[j]));
-    Vec3 spring = spring_at(list.springs, e);
-    const ContactForce f = evaluate_contact(law, g, dt, spring);
-    set_spring(list.springs, e, spring);
-    out.force += f.force;
-    out.torque += cross(-Ri * n, f.tangential);
-    ++out.contacts;
-    const double fraction = g.overlap / (2.0 * (Ri < Rj ? Ri : Rj));
-    if (fraction > out.max_overlap_fraction) {
-      out.max_overlap_fraction = fraction;
-      out.max_overlap_partner = j;
-    }
+// The contact of entry e (row i, partner j), advancing its tangential spring
+// (zeroed when the pair is apart). With `nominal_masses` every particle has
+// its material's mass, and η comes precomputed from the law.
+BLENDEM_HD inline PairContact pair_contact_of(std::uint32_t i, std::uint32_t j, std::size_t e, const ParticleView& p,
+                                              const ListView& list, const ContactLaw* __restrict pair_law,
+                                              unsigned type_count, bool particle_damping_mass, bool nominal_masses,
+                                              double dt) {
+  PairContact out;
+  const double Ri = p.radius[i], Rj = p.radius[j];
+  const Vec3 d = p.position[i] - p.position[j];
+  const double reach = Ri + Rj;
+  const double dist2 = norm2(d);
+  if (dist2 >= reach * reach || i == j) {  // a slot that pads the row lists the row itself
+    set_spring(list.springs, e, Vec3{});  // the contact opened: forget its history
+    return out;
   }
+  const double dist = std::sqrt(dist2);
+  const Vec3 n = (1.0 / dist) * d;
+  ContactGeometry g;
+  g.normal = n;
+  g.overlap = reach - dist;
+  g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -Ri * n)) -
+                        (p.velocity[j] + cross(p.angular_velocity[j], Rj * n));
+  const ContactLaw& law = pair_law[p.type[i] * type_count + p.type[j]];
+  if (nominal_masses)
+    g.damping = law.nominal_damping;
+  else
+    g.damping = damping_coefficient(law, particle_damping_mass ? 0.5 * (1.0 / p.inv_mass[i] + 1.0 / p.inv_mass[j])
+                                                               : 1.0 / (p.inv_mass[i] + p.inv_mass[j]));
+  Vec3 spring = spring_at(list.springs, e);
+  const ContactForce f = evaluate_contact(law, g, dt, spring);
+  set_spring(list.springs, e, spring);
+  out.touching = true;
+  out.force = f.force;
+  out.torque = cross(-Ri * n, f.tangential);
+  out.partner_torque = -cross(Rj * n, f.tangential);
+  out.overlap_fraction = g.overlap / (2.0 * (Ri < Rj ? Ri : Rj));
   return out;
 }
 

@@ -75,6 +75,10 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
   alignas(64) double Ri_[L], xi_[L], yi_[L], zi_[L], vxi_[L], vyi_[L], vzi_[L], wxi_[L], wyi_[L], wzi_[L], mi_[L];
   alignas(64) double fx[L] = {}, fy[L] = {}, fz[L] = {}, tx[L] = {}, ty[L] = {}, tz[L] = {}, deepest[L] = {};
   alignas(64) std::uint32_t contacts[L] = {}, partner[L] = {};
+  // A column's reactions on the partners, scattered after its lanes are done.
+  alignas(64) double rfx[L], rfy[L], rfz[L], rtx[L], rty[L], rtz[L];
+  Vec3* __restrict force = p.force;
+  Vec3* __restrict torque = p.torque;
   for (std::uint32_t l = 0; l < L; ++l) {
     const std::uint32_t row = in.list.lane_row[slice * L + l];
     const std::uint32_t i = row != kNoRow ? row : in.list.lane_row[slice * L];
@@ -166,12 +170,23 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       spring[l] = masked(sx, mask);
       spring[L + l] = masked(sy, mask);
       spring[2 * L + l] = masked(sz, mask);
-      fx[l] += masked(fn * nx + ftx, mask);
-      fy[l] += masked(fn * ny + fty, mask);
-      fz[l] += masked(fn * nz + ftz, mask);
-      tx[l] += masked(ay * ftz - az * fty, mask);
-      ty[l] += masked(az * ftx - ax * ftz, mask);
-      tz[l] += masked(ax * fty - ay * ftx, mask);
+      const double cfx = masked(fn * nx + ftx, mask), cfy = masked(fn * ny + fty, mask),
+                   cfz = masked(fn * nz + ftz, mask);
+      const double ctx = masked(ay * ftz - az * fty, mask), cty = masked(az * ftx - ax * ftz, mask),
+                   ctz = masked(ax * fty - ay * ftx, mask);
+      fx[l] += cfx, fy[l] += cfy, fz[l] += cfz;
+      tx[l] += ctx, ty[l] += cty, tz[l] += ctz;
+      // The partner's side, bit for bit what its own entry of a full list
+      // would give: the normal and the spring reversed negate every product.
+      // With one radius its lever is the row's reversed, and so its torque
+      // the row's own, exactly.
+      rfx[l] = -cfx, rfy[l] = -cfy, rfz[l] = -cfz;
+      if constexpr (kUniform) {
+        rtx[l] = ctx, rty[l] = cty, rtz[l] = ctz;
+      } else {
+        rtx[l] = masked(-(by * ftz - bz * fty), mask), rty[l] = masked(-(bz * ftx - bx * ftz), mask);
+        rtz[l] = masked(-(bx * fty - by * ftx), mask);
+      }
       // Uniform radii: the overlap itself, its division deferred. Rounding is
       // monotonic, so the largest overlap over the same divisor gives the
       // same largest fraction, bit for bit; only between two overlaps whose
@@ -184,6 +199,14 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       deepest[l] = deeper ? fraction : deepest[l];
       partner[l] = (partner[l] & ~take) | (static_cast<std::uint32_t>(j) & take);
     }
+    // In lane order, one lane at a time: two lanes may share a partner. A
+    // lane apart or padding adds ±0, which changes no sum that started at +0
+    // (cheaper than the branch, which the contacts make unpredictable).
+    for (std::uint32_t l = 0; l < L; ++l) {
+      const std::uint32_t j = partners[l];
+      force[j].x += rfx[l], force[j].y += rfy[l], force[j].z += rfz[l];
+      torque[j].x += rtx[l], torque[j].y += rty[l], torque[j].z += rtz[l];
+    }
   }
   for (std::uint32_t l = 0; l < L; ++l) {
     out.fx[l] = fx[l], out.fy[l] = fy[l], out.fz[l] = fz[l];
@@ -194,6 +217,38 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
 }
 
 }  // namespace
+
+void evaluate_pair_slice_scalar(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) {
+  constexpr std::uint32_t L = kSliceRows;
+  const ParticleView& p = in.particles;
+  std::uint32_t own[L];
+  for (std::uint32_t l = 0; l < L; ++l) {
+    const std::uint32_t row = in.list.lane_row[slice * L + l];
+    own[l] = row != kNoRow ? row : in.list.lane_row[slice * L];
+    out.fx[l] = out.fy[l] = out.fz[l] = out.tx[l] = out.ty[l] = out.tz[l] = out.deepest[l] = 0;
+    out.contacts[l] = out.partner[l] = 0;
+  }
+  const std::size_t base = in.list.slice_start[slice];
+  const std::uint32_t width = static_cast<std::uint32_t>((in.list.slice_start[slice + 1] - base) / L);
+  PairContact c[L];
+  for (std::uint32_t k = 0; k < width; ++k) {
+    const std::uint32_t* partners = in.list.neighbors + base + k * L;
+    for (std::uint32_t l = 0; l < L; ++l) {
+      c[l] = pair_contact_of(own[l], partners[l], base + k * L + l, p, in.list, in.laws, in.type_count,
+                             in.particle_damping_mass, in.nominal_masses, in.dt);
+      if (!c[l].touching) continue;
+      out.fx[l] += c[l].force.x, out.fy[l] += c[l].force.y, out.fz[l] += c[l].force.z;
+      out.tx[l] += c[l].torque.x, out.ty[l] += c[l].torque.y, out.tz[l] += c[l].torque.z;
+      ++out.contacts[l];
+      if (c[l].overlap_fraction > out.deepest[l]) out.deepest[l] = c[l].overlap_fraction, out.partner[l] = partners[l];
+    }
+    for (std::uint32_t l = 0; l < L; ++l) {
+      if (!c[l].touching) continue;
+      p.force[partners[l]] += -c[l].force;
+      p.torque[partners[l]] += c[l].partner_torque;
+    }
+  }
+}
 
 BLENDEM_SIMD_CLONES
 void evaluate_pair_slice(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) {

@@ -1,10 +1,12 @@
 #pragma once
 // The particle–particle contacts of one slice of the neighbor list at once
 // (verlet_list.hpp): one SIMD lane a row, the k-th entries of the slice's rows
-// evaluated together, each lane summing its own row in list order. Each entry's
-// arithmetic is pair_forces_of's (force_kernels.hpp), operation for operation,
-// with the branches turned into selects: the results are bitwise those of the
-// scalar kernel, on any vector width and any thread count.
+// evaluated together, each lane summing its own row in list order, and the
+// column's reactions then added to the partners lane by lane (the list holds
+// each pair once, from the lower index). Each entry's arithmetic is
+// pair_contact_of's (force_kernels.hpp), operation for operation, with the
+// branches turned into selects: the results are bitwise those of the scalar
+// slice, on any vector width and any thread count.
 #include <cstdint>
 
 #include "blendem/integrate/force_kernels.hpp"
@@ -29,8 +31,8 @@ struct PairSliceIn {
 };
 
 // Per lane of the slice (its row: ListView::lane_row): the sums of the row's
-// contacts, as pair_forces_of gives them, and its deepest contact as a
-// fraction of the smaller diameter (0 and partner 0 when none).
+// own entries' contacts, and its deepest contact as a fraction of the smaller
+// diameter (0 and partner 0 when none).
 struct SliceSums {
   double fx[kSliceRows], fy[kSliceRows], fz[kSliceRows];
   double tx[kSliceRows], ty[kSliceRows], tz[kSliceRows];
@@ -46,7 +48,12 @@ bool load_slice_laws(PairSliceIn& in);
 bool pair_slice_vectorised();
 
 // Evaluates the rows of slice `slice`, advancing each entry's tangential spring
-// and zeroing it where the pair is apart.
+// and zeroing it where the pair is apart. The rows' own sums go to `out`; the
+// partners' reactions are added into particles.force and .torque at once, so
+// no other thread may be adding to those partners meanwhile (step.cpp's phases).
 void evaluate_pair_slice(const PairSliceIn& in, std::uint32_t slice, SliceSums& out);
+// The same, entry by entry through pair_contact_of, in the same order: the
+// kernel for a CPU without a vector clone or a case with more laws.
+void evaluate_pair_slice_scalar(const PairSliceIn& in, std::uint32_t slice, SliceSums& out);
 
 }  // namespace blendem

@@ -28,7 +28,7 @@ struct BodyLoad {
 
 // Per-block partial results, so that diagnostics are thread-count independent.
 struct BlockDiagnostics {
-  std::uint64_t pair_entries_in_contact = 0;  // each pair counted from both sides
+  std::uint64_t pair_entries_in_contact = 0;  // pairs in contact, each once
   std::uint64_t wall_contacts = 0;
   std::uint64_t lost_wall_histories = 0;     // more wall contacts than slots
   std::uint64_t culled_wall_tests = 0;       // bead–body tests skipped as out of reach

@@ -30,7 +30,8 @@ ParticleView view_of(ParticleStore& p) {
 
 std::ptrdiff_t blocks_of(std::size_t n) { return static_cast<std::ptrdiff_t>(reduce_block_count(n)); }
 
-// The opening half kick and the drift: v += (dt/2)·a, ω += (dt/2)·α, x += dt·v.
+// The opening half kick and the drift: v += (dt/2)·a, ω += (dt/2)·α, x += dt·v;
+// force and torque are zeroed once used.
 // Returns the largest displacement since the list was built (INFINITY when
 // there is no list for these particles), measured while the positions are at
 // hand rather than in a pass of its own.
@@ -49,6 +50,7 @@ double kick_and_drift(const Model& model, State& state) {
     for (std::size_t i = b * kReduceBlock; i < end; ++i) {
       p.velocity[i] += half * (p.inv_mass[i] * p.force[i] + g);
       p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
+      p.force[i] = p.torque[i] = Vec3{};  // what the force evaluation adds to
       p.position[i] += dt * p.velocity[i];
       if (listed) worst2 = std::max(worst2, norm2(p.position[i] - built[i]));
     }
@@ -76,35 +78,37 @@ void note_pair_terms(BlockDiagnostics& diag, std::uint32_t i, std::uint32_t cont
   }
 }
 
-// Row i through the scalar kernel.
-void pair_row_scalar(const PairSliceIn& in, std::size_t i, BlockDiagnostics& diag) {
-  const PairTerms t = pair_forces_of(static_cast<std::uint32_t>(i), in.particles, in.list, in.laws, in.type_count,
-                                     in.particle_damping_mass, in.nominal_masses, in.dt);
-  in.particles.force[i] = t.force;
-  in.particles.torque[i] = t.torque;
-  note_pair_terms(diag, static_cast<std::uint32_t>(i), t.contacts, t.max_overlap_fraction, t.max_overlap_partner);
-}
-
 // Blocks are whole windows of lanes, so that each slice is one block's.
 static_assert(kReduceBlock % kLaneWindow == 0);
 
-// The rows of block b, slice by slice (pair_slice.hpp).
-void pair_forces_of_block(const PairSliceIn& in, std::size_t slices, std::size_t b, BlockDiagnostics& diag) {
+// The rows of block b, slice by slice (pair_slice.hpp): each row's own sums
+// are added to its particle, whose force holds the reactions it took so far.
+void pair_forces_of_block(const PairSliceIn& in, std::size_t slices, std::size_t b, bool vectorised,
+                          BlockDiagnostics& diag) {
   alignas(64) SliceSums sums;
   const ParticleView& p = in.particles;
   constexpr std::size_t kBlockSlices = kReduceBlock / kSliceRows;
   for (std::size_t s = b * kBlockSlices; s < std::min(slices, (b + 1) * kBlockSlices); ++s) {
-    evaluate_pair_slice(in, static_cast<std::uint32_t>(s), sums);
+    if (vectorised)
+      evaluate_pair_slice(in, static_cast<std::uint32_t>(s), sums);
+    else
+      evaluate_pair_slice_scalar(in, static_cast<std::uint32_t>(s), sums);
     for (std::size_t l = 0; l < kSliceRows; ++l) {
       const std::uint32_t r = in.list.lane_row[s * kSliceRows + l];
       if (r == kNoRow) continue;
-      p.force[r] = Vec3{sums.fx[l], sums.fy[l], sums.fz[l]};
-      p.torque[r] = Vec3{sums.tx[l], sums.ty[l], sums.tz[l]};
+      p.force[r] += Vec3{sums.fx[l], sums.fy[l], sums.fz[l]};
+      p.torque[r] += Vec3{sums.tx[l], sums.ty[l], sums.tz[l]};
       note_pair_terms(diag, r, sums.contacts[l], sums.deepest[l], sums.partner[l]);
     }
   }
 }
 
+// Adds the particle–particle forces into force and torque, which must hold
+// zero (or what is to be added to) on entry. The list holds each pair once,
+// from the lower index, and a block's partners lie at most block_reach blocks
+// above it; blocks that many + 1 apart never touch the same particles, so they
+// run together, phase after phase. The order of the sums into each particle
+// is then fixed by the list alone: the same on any thread count.
 void pair_forces(const Model& model, State& state) {
   ParticleStore& p = state.particles;
   PairSliceIn in;
@@ -118,17 +122,27 @@ void pair_forces(const Model& model, State& state) {
   in.clamp_normal = model.materials.clamp_normal;
   in.dt = model.time_step;
   const bool vectorised = load_slice_laws(in) && pair_slice_vectorised();
+  const std::ptrdiff_t blocks = blocks_of(p.size());
+  const std::ptrdiff_t phases = static_cast<std::ptrdiff_t>(state.neighbors.block_reach) + 1;
+  const std::size_t slices = state.neighbors.slice_count();
+#pragma omp parallel
+  for (std::ptrdiff_t phase = 0; phase < phases; ++phase) {
+#pragma omp for schedule(dynamic, 1)
+    for (std::ptrdiff_t b = phase; b < blocks; b += phases) {
+      BlockDiagnostics& diag = state.block_diagnostics[b];
+      diag = BlockDiagnostics{};
+      pair_forces_of_block(in, slices, b, vectorised, diag);
+    }
+  }
+}
+
+void zero_forces(State& state) {
+  ParticleStore& p = state.particles;
   const std::size_t n = p.size();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
-    BlockDiagnostics& diag = state.block_diagnostics[b];
-    diag = BlockDiagnostics{};
     const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
-    if (vectorised) {
-      pair_forces_of_block(in, state.neighbors.slice_count(), b, diag);
-      continue;
-    }
-    for (std::size_t i = b * kReduceBlock; i < end; ++i) pair_row_scalar(in, i, diag);
+    for (std::size_t i = b * kReduceBlock; i < end; ++i) p.force[i] = p.torque[i] = Vec3{};
   }
 }
 
@@ -395,7 +409,7 @@ void gather_diagnostics(const Model& model, State& state) {
       d.nan_particle = b.nan_particle;
     }
   }
-  d.contacts = entries / 2;
+  d.contacts = entries;  // each pair once
   d.max_speed = std::sqrt(max_speed2);
   state.diagnostics = d;
   const std::size_t bodies = model.bodies.size();
@@ -444,7 +458,9 @@ void check_guards(const Model& model, const State& state) {
 
 }  // namespace
 
-void compute_forces(const Model& model, State& state) {
+namespace {
+// The forces into zeroed force and torque arrays.
+void add_forces(const Model& model, State& state) {
   {
     PhaseTimer t{state.timers, kPhasePairForces};
     pair_forces(model, state);
@@ -453,6 +469,15 @@ void compute_forces(const Model& model, State& state) {
     PhaseTimer t{state.timers, kPhaseWallForces};
     wall_forces(model, state);
   }
+}
+}  // namespace
+
+void compute_forces(const Model& model, State& state) {
+  {
+    PhaseTimer t{state.timers, kPhasePairForces};
+    zero_forces(state);
+  }
+  add_forces(model, state);
 }
 
 namespace {
@@ -529,7 +554,7 @@ void step(const Model& model, State& state) {
   state.time = static_cast<double>(state.step) * model.time_step;
   update_poses(model, state);
   keep_neighbors(model, state, moved, true);
-  compute_forces(model, state);
+  add_forces(model, state);  // kick_and_drift zeroed force and torque
   {
     PhaseTimer t{state.timers, kPhaseIntegrate};
     kick_and_scan(model, state);

@@ -266,7 +266,17 @@ void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& st
     if (id >= n || seen[id]) throw InputError(path + ": corrupt checkpoint (particle ids)");
     seen[id] = 1;
   }
-  set_rows(offsets, partner, springs, list);
+  // A checkpoint of an older blendem lists each pair from both sides: the
+  // upper side's entry is the exact negative of the lower's, and goes.
+  std::vector<std::uint32_t> half_offsets(n + 1, 0), half_partner;
+  std::vector<Vec3> half_springs;
+  half_partner.reserve(entries), half_springs.reserve(entries);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k)
+      if (partner[k] > i) half_partner.push_back(partner[k]), half_springs.push_back(springs[k]);
+    half_offsets[i + 1] = static_cast<std::uint32_t>(half_partner.size());
+  }
+  set_rows(half_offsets, half_partner, half_springs, list);
   state = std::move(s);
 }
 

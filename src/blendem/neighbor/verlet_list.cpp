@@ -4,6 +4,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "blendem/core/reduce.hpp"
+
 namespace blendem {
 
 namespace {
@@ -78,15 +80,16 @@ bool gather_candidates(const CellGrid& grid, std::size_t cell, std::span<const V
   return true;
 }
 
-// Bit 0 of ok[q]: candidate q is particle i's neighbor (is_neighbor's test,
-// operation for operation); bit 1: the two touch, by the pair kernel's test.
+// Bit 0 of ok[q]: candidate q is particle i's neighbor above it (each pair is
+// listed once, in the lower index's row); bit 1: the two touch, by the pair
+// kernel's test.
 void mark_neighbors(const CellCandidates& c, std::uint32_t i, Vec3 ri, double Ri, double skin, std::uint8_t* ok) {
 #pragma omp simd
   for (std::uint32_t q = 0; q < c.count; ++q) {
     const double dx = ri.x - c.x[q], dy = ri.y - c.y[q], dz = ri.z - c.z[q];
     const double contact = Ri + c.r[q], reach = contact + skin;
     const double dist2 = dx * dx + dy * dy + dz * dz;
-    const int listed = (dist2 < reach * reach) & (c.index[q] != i);
+    const int listed = (dist2 < reach * reach) & (c.index[q] > i);
     ok[q] = static_cast<std::uint8_t>(listed | (listed & (dist2 < contact * contact)) << 1);
   }
 }
@@ -102,8 +105,8 @@ struct RowScratch {
 
 // Calls visit(i, row, touch, length) for every particle i, cell by cell (a
 // cell's particles share their candidates), on the calling threads: row[q] is
-// its q-th neighbor in for_each_candidate's order, touch[q] whether the two
-// touch (the pair kernel's test).
+// its q-th neighbor above it in for_each_candidate's order, touch[q] whether
+// the two touch (the pair kernel's test).
 template <class Visit>
 void for_each_row(const CellGrid& grid, std::span<const Vec3> positions, std::span<const double> radius, double skin,
                   Visit&& visit) {
@@ -135,7 +138,7 @@ void for_each_row(const CellGrid& grid, std::span<const Vec3> positions, std::sp
         for_each_candidate(grid, positions[i], [&](std::uint32_t j) {
           const double contact = radius[i] + radius[j], reach = contact + skin;
           const double dist2 = norm2(positions[i] - positions[j]);
-          if (i == j || !(dist2 < reach * reach)) return;
+          if (j <= i || !(dist2 < reach * reach)) return;
           t.long_row.push_back(j);
           t.long_touch.push_back(dist2 < contact * contact);
         });
@@ -248,6 +251,22 @@ void pad_tail(NeighborList& list) {
   for (std::size_t lane = list.row_length.size(); lane < list.lane_row.size(); ++lane) pad_lane(list, lane);
 }
 
+// The most blocks of kReduceBlock rows between a slice's block and a partner's.
+void measure_block_reach(NeighborList& list) {
+  const std::ptrdiff_t slices = static_cast<std::ptrdiff_t>(list.slice_count());
+  std::uint32_t reach = 0;
+#pragma omp parallel for schedule(static) reduction(max : reach)
+  for (std::ptrdiff_t s = 0; s < slices; ++s) {
+    const std::uint32_t block = static_cast<std::uint32_t>(s * kSliceRows / kReduceBlock);
+    std::uint32_t highest = 0;
+    for (std::uint32_t e = list.slice_start[s]; e < list.slice_start[s + 1]; ++e)
+      highest = std::max(highest, list.neighbors[e]);
+    const std::uint32_t top = static_cast<std::uint32_t>(highest / kReduceBlock);
+    reach = std::max(reach, top > block ? top - block : 0u);
+  }
+  list.block_reach = reach;
+}
+
 // The spring of a pair's other entry: the two sides compute the same
 // expressions with the normal reversed, so each non-zero component is exactly
 // negated, while a zero comes out of the same operation on both sides with
@@ -274,6 +293,7 @@ void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint3
     }
   }
   pad_tail(list);
+  measure_block_reach(list);
 }
 
 // Slice by slice, column by column, so that the slots are read in the order
@@ -374,6 +394,7 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
                  fill_row(i, row, touch);
                });
   pad_tail(list);
+  measure_block_reach(list);
   list.built_at.assign(positions.begin(), positions.end());
 }
 

@@ -1,21 +1,23 @@
 #pragma once
-// Full Verlet neighbor list with a skin, in slices of kSliceRows rows, one row
+// Half Verlet neighbor list with a skin: each pair is listed once, in the row
+// of its lower array index. It is kept in slices of kSliceRows rows, one row
 // (particle) a lane. Within a slice the entries are stored column by column:
 // slot `slice_start[s] + k·kSliceRows + lane` is the k-th partner of the row in
 // that lane. So the pair kernel takes the k-th entries of a slice's rows as one
-// vector (one SIMD lane a row, one GPU thread a row later), and each row sums
-// its own contacts in its own order, with no pass over per-entry results: the
-// forces are the same on any thread count, and no two threads write one
-// particle. A slice is as wide as its longest row; shorter rows are padded with
-// slots whose partner is the row itself, which the kernels skip. To keep that
-// padding small, the rows of each window of kLaneWindow consecutive particles
-// are dealt to the window's lanes longest first.
+// vector (one SIMD lane a row, one GPU thread a row later); each row sums its
+// own contacts in its own order, and the reactions go to the partners lane by
+// lane after each column (step.cpp runs blocks that share no partner
+// together, so the sums come in an order fixed by the list alone). A slice is
+// as wide as its longest row; shorter rows are padded with slots whose partner
+// is the row itself, which the kernels skip. To keep that padding small, the
+// rows of each window of kLaneWindow consecutive particles are dealt to the
+// window's lanes longest first.
 //
-// Each entry carries the tangential spring of its contact, stored likewise by
-// component ([slice][k][x, y, z][lane]), so that a lane's three components are
-// three unit-stride vectors. The two entries of a pair hold exact negatives of
-// each other, because both sides evaluate the same expressions with the normal
-// reversed.
+// Each entry carries the tangential spring of its contact, seen from the row,
+// stored likewise by component ([slice][k][x, y, z][lane]), so that a lane's
+// three components are three unit-stride vectors. The partner's side of the
+// spring is its exact negative (both sides would evaluate the same expressions
+// with the normal reversed), so it is not stored.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -69,7 +71,8 @@ struct NeighborList {
   std::vector<double> springs;             // 3 per slot, m: tangential spring; zero when not in contact
   std::vector<Vec3> built_at;              // positions when the list was built
   double skin = 0;                         // m
-  std::size_t entries = 0;                 // listed pairs, both directions (padding not counted)
+  std::size_t entries = 0;                 // listed pairs, each once (padding not counted)
+  std::uint32_t block_reach = 0;           // the most blocks of kReduceBlock rows from a row to a partner
 
   std::size_t entry_count() const { return entries; }
   std::size_t row_count() const { return row_length.size(); }
