@@ -44,8 +44,13 @@ add_library(blendem_lib STATIC ${BLENDEM_LIB_SOURCES})
 # divisions and square roots of a not-taken select (no FP traps are enabled
 # anywhere: results are unchanged) and if PRE does not move loads into its
 # latch (GCC 12 then gives up on if-conversion).
-set_source_files_properties(src/blendem/integrate/pair_slice.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-trapping-math;-fno-tree-pre")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/blendem/integrate/pair_slice.cpp PROPERTIES COMPILE_OPTIONS
+                              "-fno-trapping-math;-fno-tree-pre")
+else()  # clang (the sanitizer builds): no PRE switch, and its own vectoriser
+  set_source_files_properties(src/blendem/integrate/pair_slice.cpp PROPERTIES COMPILE_OPTIONS
+                              "-fno-trapping-math")
+endif()
 target_include_directories(blendem_lib PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(blendem_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus spdlog::spdlog
                                          nlohmann_json::nlohmann_json OpenVDB::openvdb PkgConfig::CAIRO)
