@@ -1,6 +1,6 @@
 // Microbenchmarks of the neighbor list's two costs on a dense bed of Table 1
-// beads (the reference bed's lattice, unsettled): a full list build over the
-// cell grid, and a re-sort of every particle array into the grid's order.
+// beads (the reference bed's lattice, unsettled): a (half) list build over
+// the cell grid, and a re-sort of every particle array into the grid's order.
 #include <benchmark/benchmark.h>
 
 #include <numeric>

@@ -1,6 +1,7 @@
 // The same case twice, and on 1 and 2 threads, gives bitwise identical states:
-// every particle sums its own contacts in list order (full neighbor list) and
-// every reduction runs over fixed blocks.
+// every particle's contacts are summed in an order fixed by the list (its own
+// row, then the reactions phase by phase) and every reduction runs over fixed
+// blocks.
 #include <gtest/gtest.h>
 #include <omp.h>
 

@@ -1,6 +1,6 @@
-// The half list across many blocks: a flat slab of dense gas, sorted so that
-// partners lie several of the step's blocks above their rows, which makes the
-// pair phase run in several phases. Its forces must equal an O(N²) sum of
+// The half list across many blocks: a flat slab of dense gas whose pairs
+// join rows of different blocks of the step, so that the pair phase runs in
+// several phases. Its forces must equal an O(N²) sum of
 // every pair from each side, and its runs on 1, 2 and 3 threads must agree
 // bit for bit (the sums into a particle come in an order fixed by the list).
 #include <gtest/gtest.h>
@@ -22,9 +22,7 @@ struct Slab {
 };
 
 // Two layers of 68 × 68 beads, 1.45 mm apart (overlaps of a few per cent of
-// d, jittered), in a box of 100 × 100 × 3 mm: two planes of cells, each more
-// than a block of rows long, so that a row's partners in the next plane lie
-// blocks above it.
+// d, jittered), in a box of 100 × 100 × 3 mm (two planes of cells).
 Slab dense_slab() {
   Material mat = test::table1_material();
   Slab s;
@@ -52,7 +50,7 @@ TEST(HalfList, ForcesAcrossManyBlocksEqualEveryPairFromBothSides) {
   Slab s = dense_slab();
   initialize(s.model, s.state);
   const ParticleStore& p = s.state.particles;
-  ASSERT_GE(s.state.neighbors.block_reach, 2u) << "the case must spread partners over blocks";
+  ASSERT_GE(s.state.neighbors.phase_count(), 3u) << "the case must spread partners over blocks";
   ASSERT_GT(p.size(), 3 * kReduceBlock);
   ASSERT_GT(s.state.diagnostics.contacts, 2000u);
   const ContactLaw& law = s.model.materials.pair(0, 0);
@@ -85,7 +83,7 @@ ParticleStore run_slab(int threads) {
   initialize(s.model, s.state);
   for (int k = 0; k < 60; ++k) step(s.model, s.state);
   EXPECT_GT(s.state.rebuilds, 5u);
-  EXPECT_GE(s.state.neighbors.block_reach, 2u);
+  EXPECT_GE(s.state.neighbors.phase_count(), 3u);
   return s.state.particles;
 }
 

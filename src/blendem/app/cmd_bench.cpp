@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+
+#include "blendem/core/reduce.hpp"
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -127,6 +129,8 @@ int bench_command(const BenchOptions& options) {
   std::printf("  contacts per particle %.2f particle-particle + %.3f wall (listed pairs %.2f a bead, each once)\n", coordination,
               wall_contacts, state.neighbors.entry_count() / n);
   std::printf("  list rebuilds         %llu\n", static_cast<unsigned long long>(state.rebuilds - rebuilds_before));
+  std::printf("  pair phases           %zu for %zu blocks of %zu rows\n", state.neighbors.phase_count(),
+              reduce_block_count(state.particles.size()), kReduceBlock);
   nlohmann::json out = {{"version", kVersion},
                         {"particles", state.particles.size()},
                         {"steps", options.steps},

@@ -105,10 +105,10 @@ void pair_forces_of_block(const PairSliceIn& in, std::size_t slices, std::size_t
 
 // Adds the particle–particle forces into force and torque, which must hold
 // zero (or what is to be added to) on entry. The list holds each pair once,
-// from the lower index, and a block's partners lie at most block_reach blocks
-// above it; blocks that many + 1 apart never touch the same particles, so they
-// run together, phase after phase. The order of the sums into each particle
-// is then fixed by the list alone: the same on any thread count.
+// from the lower index, and groups the blocks into phases whose blocks add
+// into disjoint particles; a phase's blocks run together, the phases one
+// after another. The order of the sums into each particle is then fixed by
+// the list alone: the same on any thread count.
 void pair_forces(const Model& model, State& state) {
   ParticleStore& p = state.particles;
   PairSliceIn in;
@@ -122,13 +122,14 @@ void pair_forces(const Model& model, State& state) {
   in.clamp_normal = model.materials.clamp_normal;
   in.dt = model.time_step;
   const bool vectorised = load_slice_laws(in) && pair_slice_vectorised();
-  const std::ptrdiff_t blocks = blocks_of(p.size());
-  const std::ptrdiff_t phases = static_cast<std::ptrdiff_t>(state.neighbors.block_reach) + 1;
-  const std::size_t slices = state.neighbors.slice_count();
+  const NeighborList& list = state.neighbors;
+  const std::ptrdiff_t phases = static_cast<std::ptrdiff_t>(list.phase_count());
+  const std::size_t slices = list.slice_count();
 #pragma omp parallel
   for (std::ptrdiff_t phase = 0; phase < phases; ++phase) {
 #pragma omp for schedule(dynamic, 1)
-    for (std::ptrdiff_t b = phase; b < blocks; b += phases) {
+    for (std::ptrdiff_t k = list.phase_start[phase]; k < static_cast<std::ptrdiff_t>(list.phase_start[phase + 1]); ++k) {
+      const std::uint32_t b = list.phase_blocks[k];
       BlockDiagnostics& diag = state.block_diagnostics[b];
       diag = BlockDiagnostics{};
       pair_forces_of_block(in, slices, b, vectorised, diag);

@@ -56,6 +56,39 @@ void CellGrid::assign(std::span<const Vec3> positions) {
   for (std::size_t i = 0; i < n; ++i) particles[cursor[cell_of[i]]++] = static_cast<std::uint32_t>(i);
 }
 
+namespace {
+// The bits of v (21 of them) spread to every third bit.
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1FFFFF;
+  v = (v | v << 32) & 0x1F00000000FFFFull;
+  v = (v | v << 16) & 0x1F0000FF0000FFull;
+  v = (v | v << 8) & 0x100F00F00F00F00Full;
+  v = (v | v << 4) & 0x10C30C30C30C30C3ull;
+  v = (v | v << 2) & 0x1249249249249249ull;
+  return v;
+}
+}  // namespace
+
+std::vector<std::uint32_t> CellGrid::morton_order() const {
+  const std::size_t cells = cell_count();
+  std::vector<std::uint64_t> key(cells);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(cells); ++c) {
+    const std::uint64_t x = c % nx, y = c / nx % ny, z = c / (static_cast<std::size_t>(nx) * ny);
+    // Distinct cells have distinct keys (at most 2²¹ cells a side, configure's
+    // cap keeps far below): the order is fixed.
+    key[c] = spread_bits(x) | spread_bits(y) << 1 | spread_bits(z) << 2;
+  }
+  std::vector<std::uint32_t> order(cells);
+  for (std::size_t c = 0; c < cells; ++c) order[c] = static_cast<std::uint32_t>(c);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  std::vector<std::uint32_t> out;
+  out.reserve(particles.size());
+  for (std::uint32_t c : order)
+    out.insert(out.end(), particles.begin() + cell_start[c], particles.begin() + cell_start[c + 1]);
+  return out;
+}
+
 std::size_t CellGrid::bytes() const {
   return (cell_start.capacity() + particles.capacity() + cell_of.capacity()) * sizeof(std::uint32_t);
 }

@@ -1,7 +1,7 @@
 #pragma once
 // A uniform grid of cubic cells over the domain, filled by a stable counting
-// sort. Its order (cell by cell) is also the order in which particles are
-// re-sorted for memory locality.
+// sort. The particles are re-sorted for memory locality cell by cell, the
+// cells taken along a Morton (Z-order) curve.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -26,6 +26,10 @@ struct CellGrid {
   void cell_coords(Vec3 r, int& cx, int& cy, int& cz) const;
   std::uint32_t cell_index(Vec3 r) const;
   void assign(std::span<const Vec3> positions);
+  // The particles (after assign) cell by cell, the cells in Morton order:
+  // neighbors in space end up near in memory along all three axes, not only
+  // along x (a plane of cells apart along z in the cells' own order).
+  std::vector<std::uint32_t> morton_order() const;
   std::size_t bytes() const;
 };
 

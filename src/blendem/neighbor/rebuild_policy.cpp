@@ -1,6 +1,5 @@
 #include "blendem/neighbor/rebuild_policy.hpp"
 
-#include <numeric>
 
 namespace blendem {
 
@@ -13,14 +12,11 @@ RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, Neig
   grid.assign(particles.position);
   std::vector<std::uint32_t> old_index;
   if (resort_every > 0 && rebuild_count % resort_every == 0) {
-    // The grid's cell-by-cell order becomes the array order; afterwards each
-    // cell's particles are a contiguous, increasing run.
-    old_index = grid.particles;
+    // Cell by cell along the Morton curve becomes the array order; afterwards
+    // each cell's particles are a contiguous, increasing run.
+    old_index = grid.morton_order();
     particles.apply_permutation(old_index);
-    std::iota(grid.particles.begin(), grid.particles.end(), 0u);
-    std::vector<std::uint32_t> cell_of(grid.cell_of.size());
-    for (std::size_t i = 0; i < old_index.size(); ++i) cell_of[i] = grid.cell_of[old_index[i]];
-    grid.cell_of.swap(cell_of);
+    grid.assign(particles.position);
     outcome.resorted = true;
   }
   collect_springs(list, carry);

@@ -1,6 +1,7 @@
 #include "blendem/neighbor/verlet_list.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <memory>
 #include <stdexcept>
 
@@ -153,7 +154,7 @@ void for_each_row(const CellGrid& grid, std::span<const Vec3> positions, std::sp
 std::size_t NeighborList::bytes() const {
   return capacity_bytes(row_length) + capacity_bytes(row_lane) + capacity_bytes(lane_row) +
          capacity_bytes(slice_start) + capacity_bytes(neighbors) + capacity_bytes(springs) +
-         capacity_bytes(built_at);
+         capacity_bytes(built_at) + capacity_bytes(phase_start) + capacity_bytes(phase_blocks);
 }
 
 std::size_t SpringCarry::bytes() const {
@@ -251,20 +252,59 @@ void pad_tail(NeighborList& list) {
   for (std::size_t lane = list.row_length.size(); lane < list.lane_row.size(); ++lane) pad_lane(list, lane);
 }
 
-// The most blocks of kReduceBlock rows between a slice's block and a partner's.
-void measure_block_reach(NeighborList& list) {
-  const std::ptrdiff_t slices = static_cast<std::ptrdiff_t>(list.slice_count());
-  std::uint32_t reach = 0;
-#pragma omp parallel for schedule(static) reduction(max : reach)
-  for (std::ptrdiff_t s = 0; s < slices; ++s) {
-    const std::uint32_t block = static_cast<std::uint32_t>(s * kSliceRows / kReduceBlock);
-    std::uint32_t highest = 0;
-    for (std::uint32_t e = list.slice_start[s]; e < list.slice_start[s + 1]; ++e)
-      highest = std::max(highest, list.neighbors[e]);
-    const std::uint32_t top = static_cast<std::uint32_t>(highest / kReduceBlock);
-    reach = std::max(reach, top > block ? top - block : 0u);
+// Groups the step's blocks (kReduceBlock rows) into phases whose blocks add
+// into disjoint sets of particles: a block adds into its own rows and into
+// its partners' blocks (its targets). Greedy colouring in block order, so the
+// phases depend on the list alone. A block that finds none of 64 colours
+// free runs alone, in a phase of its own after them.
+void plan_phases(NeighborList& list) {
+  const std::size_t rows = list.row_count();
+  const std::size_t blocks = (rows + kReduceBlock - 1) / kReduceBlock;
+  constexpr std::size_t kBlockSlices = kReduceBlock / kSliceRows;
+  // Each block's targets, as runs in one array.
+  std::vector<std::vector<std::uint32_t>> targets(blocks);
+#pragma omp parallel
+  {
+    std::vector<std::uint32_t> seen(blocks, 0xFFFFFFFFu);
+#pragma omp for schedule(dynamic, 4)
+    for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks); ++b) {
+      std::vector<std::uint32_t>& t = targets[b];
+      t.clear();
+      const std::size_t s_end = std::min(list.slice_count(), (b + 1) * kBlockSlices);
+      for (std::size_t s = b * kBlockSlices; s < s_end; ++s)
+        for (std::uint32_t e = list.slice_start[s]; e < list.slice_start[s + 1]; ++e) {
+          const std::uint32_t target = static_cast<std::uint32_t>(list.neighbors[e] / kReduceBlock);
+          if (seen[target] == b) continue;
+          seen[target] = static_cast<std::uint32_t>(b);
+          t.push_back(target);
+        }
+    }
   }
-  list.block_reach = reach;
+  std::vector<std::uint64_t> used(blocks, 0);  // per target block: the colours adding into it
+  std::vector<int> colour(blocks);
+  int colours = 0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    std::uint64_t taken = used[b];
+    for (std::uint32_t t : targets[b]) taken |= used[t];
+    const int c = taken == ~std::uint64_t{0} ? 64 : std::countr_one(taken);
+    colour[b] = c;
+    if (c == 64) continue;
+    colours = std::max(colours, c + 1);
+    used[b] |= std::uint64_t{1} << c;
+    for (std::uint32_t t : targets[b]) used[t] |= std::uint64_t{1} << c;
+  }
+  list.phase_start.assign(1, 0);
+  list.phase_blocks.clear();
+  for (int c = 0; c < colours; ++c) {
+    for (std::size_t b = 0; b < blocks; ++b)
+      if (colour[b] == c) list.phase_blocks.push_back(static_cast<std::uint32_t>(b));
+    list.phase_start.push_back(static_cast<std::uint32_t>(list.phase_blocks.size()));
+  }
+  for (std::size_t b = 0; b < blocks; ++b)
+    if (colour[b] == 64) {
+      list.phase_blocks.push_back(static_cast<std::uint32_t>(b));
+      list.phase_start.push_back(static_cast<std::uint32_t>(list.phase_blocks.size()));
+    }
 }
 
 // The spring of a pair's other entry: the two sides compute the same
@@ -293,7 +333,7 @@ void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint3
     }
   }
   pad_tail(list);
-  measure_block_reach(list);
+  plan_phases(list);
 }
 
 // Slice by slice, column by column, so that the slots are read in the order
@@ -394,7 +434,7 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
                  fill_row(i, row, touch);
                });
   pad_tail(list);
-  measure_block_reach(list);
+  plan_phases(list);
   list.built_at.assign(positions.begin(), positions.end());
 }
 

@@ -72,11 +72,15 @@ struct NeighborList {
   std::vector<Vec3> built_at;              // positions when the list was built
   double skin = 0;                         // m
   std::size_t entries = 0;                 // listed pairs, each once (padding not counted)
-  std::uint32_t block_reach = 0;           // the most blocks of kReduceBlock rows from a row to a partner
+  // The step's blocks (kReduceBlock rows each) in phases: the blocks of one
+  // phase add into disjoint particles (plan_phases in verlet_list.cpp).
+  std::vector<std::uint32_t> phase_start;   // phases + 1 offsets into phase_blocks
+  std::vector<std::uint32_t> phase_blocks;  // block indices, phase by phase
 
   std::size_t entry_count() const { return entries; }
   std::size_t row_count() const { return row_length.size(); }
   std::size_t slice_count() const { return slice_start.empty() ? 0 : slice_start.size() - 1; }
+  std::size_t phase_count() const { return phase_start.empty() ? 0 : phase_start.size() - 1; }
   std::size_t slot(std::size_t row, std::uint32_t k) const {
     return slot_of(row_lane.data(), slice_start.data(), row, k);
   }
