@@ -129,8 +129,14 @@ int bench_command(const BenchOptions& options) {
   std::printf("  contacts per particle %.2f particle-particle + %.3f wall (listed pairs %.2f a bead, each once)\n", coordination,
               wall_contacts, state.neighbors.entry_count() / n);
   std::printf("  list rebuilds         %llu\n", static_cast<unsigned long long>(state.rebuilds - rebuilds_before));
-  std::printf("  pair phases           %zu for %zu blocks of %zu rows\n", state.neighbors.phase_count(),
-              reduce_block_count(state.particles.size()), kReduceBlock);
+  std::size_t fewest = 0, most = 0;
+  for (std::size_t k = 0; k < state.neighbors.phase_count(); ++k) {
+    const std::size_t blocks = state.neighbors.phase_start[k + 1] - state.neighbors.phase_start[k];
+    fewest = k == 0 ? blocks : std::min(fewest, blocks);
+    most = std::max(most, blocks);
+  }
+  std::printf("  pair phases           %zu for %zu blocks of %zu rows (%zu to %zu blocks a phase)\n",
+              state.neighbors.phase_count(), reduce_block_count(state.particles.size()), kReduceBlock, fewest, most);
   nlohmann::json out = {{"version", kVersion},
                         {"particles", state.particles.size()},
                         {"steps", options.steps},

@@ -1,6 +1,8 @@
 #include "blendem/integrate/step.hpp"
 
+#include <atomic>
 #include <chrono>
+#include <thread>
 #include <cmath>
 #include <sstream>
 
@@ -105,10 +107,12 @@ void pair_forces_of_block(const PairSliceIn& in, std::size_t slices, std::size_t
 
 // Adds the particle–particle forces into force and torque, which must hold
 // zero (or what is to be added to) on entry. The list holds each pair once,
-// from the lower index, and groups the blocks into phases whose blocks add
-// into disjoint particles; a phase's blocks run together, the phases one
-// after another. The order of the sums into each particle is then fixed by
-// the list alone: the same on any thread count.
+// from the lower index, and orders the blocks in phases whose blocks add into
+// disjoint particles (plan_phases). The threads take the blocks in that order,
+// each waiting only until the blocks it depends on (the previous writer of
+// each particle block it adds into) are done: every particle block takes its
+// writers in phase order, so the order of the sums into each particle is
+// fixed by the list alone, the same on any thread count.
 void pair_forces(const Model& model, State& state) {
   ParticleStore& p = state.particles;
   PairSliceIn in;
@@ -123,17 +127,28 @@ void pair_forces(const Model& model, State& state) {
   in.dt = model.time_step;
   const bool vectorised = load_slice_laws(in) && pair_slice_vectorised();
   const NeighborList& list = state.neighbors;
-  const std::ptrdiff_t phases = static_cast<std::ptrdiff_t>(list.phase_count());
   const std::size_t slices = list.slice_count();
+  const std::size_t count = list.phase_blocks.size();
+  // Done flags by evaluation number: no pass to clear them.
+  if (state.pair_block_done.size() != state.block_diagnostics.size() || ++state.pair_evaluations == 0)
+    state.pair_block_done.assign(state.block_diagnostics.size(), 0), state.pair_evaluations = 1;
+  const std::uint32_t now = state.pair_evaluations;
+  std::uint32_t* done = state.pair_block_done.data();
+  std::atomic<std::size_t> next{0};
 #pragma omp parallel
-  for (std::ptrdiff_t phase = 0; phase < phases; ++phase) {
-#pragma omp for schedule(dynamic, 1)
-    for (std::ptrdiff_t k = list.phase_start[phase]; k < static_cast<std::ptrdiff_t>(list.phase_start[phase + 1]); ++k) {
-      const std::uint32_t b = list.phase_blocks[k];
-      BlockDiagnostics& diag = state.block_diagnostics[b];
-      diag = BlockDiagnostics{};
-      pair_forces_of_block(in, slices, b, vectorised, diag);
+  for (;;) {
+    const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
+    if (k >= count) break;
+    for (std::uint32_t e = list.after_start[k]; e < list.after_start[k + 1]; ++e) {
+      const std::atomic_ref<std::uint32_t> flag(done[list.after[e]]);
+      for (unsigned spins = 0; flag.load(std::memory_order_acquire) != now; ++spins)
+        if (spins > 64) std::this_thread::yield();
     }
+    const std::uint32_t b = list.phase_blocks[k];
+    BlockDiagnostics& diag = state.block_diagnostics[b];
+    diag = BlockDiagnostics{};
+    pair_forces_of_block(in, slices, b, vectorised, diag);
+    std::atomic_ref<std::uint32_t>(done[b]).store(now, std::memory_order_release);
   }
 }
 

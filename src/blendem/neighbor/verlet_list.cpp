@@ -154,7 +154,8 @@ void for_each_row(const CellGrid& grid, std::span<const Vec3> positions, std::sp
 std::size_t NeighborList::bytes() const {
   return capacity_bytes(row_length) + capacity_bytes(row_lane) + capacity_bytes(lane_row) +
          capacity_bytes(slice_start) + capacity_bytes(neighbors) + capacity_bytes(springs) +
-         capacity_bytes(built_at) + capacity_bytes(phase_start) + capacity_bytes(phase_blocks);
+         capacity_bytes(built_at) + capacity_bytes(phase_start) + capacity_bytes(phase_blocks) +
+         capacity_bytes(after_start) + capacity_bytes(after);
 }
 
 std::size_t SpringCarry::bytes() const {
@@ -305,6 +306,26 @@ void plan_phases(NeighborList& list) {
       list.phase_blocks.push_back(static_cast<std::uint32_t>(b));
       list.phase_start.push_back(static_cast<std::uint32_t>(list.phase_blocks.size()));
     }
+  // The hand-over: in phase order, each block waits for the previous writer
+  // of each block it adds into. Every particle block then takes its writers
+  // in phase order, as the phases would give, without waiting for a whole
+  // phase to end.
+  std::vector<std::uint32_t> last_writer(blocks, 0xFFFFFFFFu);
+  list.after_start.assign(1, 0);
+  list.after.clear();
+  for (std::uint32_t b : list.phase_blocks) {
+    auto wait_for = [&](std::uint32_t t) {
+      const std::uint32_t w = last_writer[t];
+      if (w != 0xFFFFFFFFu && std::find(list.after.begin() + list.after_start.back(), list.after.end(), w) ==
+                                  list.after.end())
+        list.after.push_back(w);
+      last_writer[t] = b;
+    };
+    wait_for(b);
+    for (std::uint32_t t : targets[b])
+      if (t != b) wait_for(t);
+    list.after_start.push_back(static_cast<std::uint32_t>(list.after.size()));
+  }
 }
 
 // The spring of a pair's other entry: the two sides compute the same

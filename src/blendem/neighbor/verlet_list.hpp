@@ -76,6 +76,11 @@ struct NeighborList {
   // phase add into disjoint particles (plan_phases in verlet_list.cpp).
   std::vector<std::uint32_t> phase_start;   // phases + 1 offsets into phase_blocks
   std::vector<std::uint32_t> phase_blocks;  // block indices, phase by phase
+  // For phase_blocks[k]: the blocks that must be done before it starts (the
+  // last earlier writer of each particle block it adds into), in
+  // after[after_start[k] .. after_start[k + 1]).
+  std::vector<std::uint32_t> after_start;
+  std::vector<std::uint32_t> after;
 
   std::size_t entry_count() const { return entries; }
   std::size_t row_count() const { return row_length.size(); }
