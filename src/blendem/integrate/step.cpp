@@ -1,5 +1,7 @@
 #include "blendem/integrate/step.hpp"
 
+#include <omp.h>
+
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -32,8 +34,7 @@ ParticleView view_of(ParticleStore& p) {
 
 std::ptrdiff_t blocks_of(std::size_t n) { return static_cast<std::ptrdiff_t>(reduce_block_count(n)); }
 
-// The opening half kick and the drift: v += (dt/2)·a, ω += (dt/2)·α, x += dt·v;
-// force and torque are zeroed once used.
+// The opening half kick and the drift: v += (dt/2)·a, ω += (dt/2)·α, x += dt·v.
 // Returns the largest displacement since the list was built (INFINITY when
 // there is no list for these particles), measured while the positions are at
 // hand rather than in a pass of its own.
@@ -52,7 +53,6 @@ double kick_and_drift(const Model& model, State& state) {
     for (std::size_t i = b * kReduceBlock; i < end; ++i) {
       p.velocity[i] += half * (p.inv_mass[i] * p.force[i] + g);
       p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
-      p.force[i] = p.torque[i] = Vec3{};  // what the force evaluation adds to
       p.position[i] += dt * p.velocity[i];
       if (listed) worst2 = std::max(worst2, norm2(p.position[i] - built[i]));
     }
@@ -105,12 +105,13 @@ void pair_forces_of_block(const PairSliceIn& in, std::size_t slices, std::size_t
   }
 }
 
-// Adds the particle–particle forces into force and torque, which must hold
-// zero (or what is to be added to) on entry. The list holds each pair once,
+// Sets force and torque to the particle–particle forces (each particle block
+// is zeroed by the first block that adds into it). The list holds each pair once,
 // from the lower index, and orders the blocks in phases whose blocks add into
-// disjoint particles (plan_phases). The threads take the blocks in that order,
-// each waiting only until the blocks it depends on (the previous writer of
-// each particle block it adds into) are done: every particle block takes its
+// disjoint particles (plan_phases). Each thread takes its own blocks in that
+// order, each waiting only until the blocks it depends on (the previous writer
+// of each particle block it adds into) are done (no deadlock: the earliest
+// unfinished block's thread is at it, and all it waits for comes earlier): every particle block takes its
 // writers in phase order, so the order of the sums into each particle is
 // fixed by the list alone, the same on any thread count.
 void pair_forces(const Model& model, State& state) {
@@ -134,31 +135,30 @@ void pair_forces(const Model& model, State& state) {
     state.pair_block_done.assign(state.block_diagnostics.size(), 0), state.pair_evaluations = 1;
   const std::uint32_t now = state.pair_evaluations;
   std::uint32_t* done = state.pair_block_done.data();
-  std::atomic<std::size_t> next{0};
+  const std::size_t blocks = state.block_diagnostics.size();
 #pragma omp parallel
-  for (;;) {
-    const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
-    if (k >= count) break;
+  for (std::size_t k = 0; k < count; ++k) {
+    // Each thread its own contiguous run of blocks, as the other phases'
+    // static loops share them out: the forces it adds stay in its cache for
+    // the kick that reads them.
+    const std::size_t threads = omp_get_num_threads(), t = omp_get_thread_num();
+    const std::size_t share = blocks / threads, extra = blocks % threads;
+    const std::size_t lo = t * share + std::min(t, extra), hi = lo + share + (t < extra);
+    if (list.phase_blocks[k] < lo || list.phase_blocks[k] >= hi) continue;
     for (std::uint32_t e = list.after_start[k]; e < list.after_start[k + 1]; ++e) {
       const std::atomic_ref<std::uint32_t> flag(done[list.after[e]]);
       for (unsigned spins = 0; flag.load(std::memory_order_acquire) != now; ++spins)
         if (spins > 64) std::this_thread::yield();
+    }
+    for (std::uint32_t e = list.firsts_start[k]; e < list.firsts_start[k + 1]; ++e) {
+      const std::size_t first = list.firsts[e] * kReduceBlock, end = std::min(p.size(), first + kReduceBlock);
+      for (std::size_t i = first; i < end; ++i) p.force[i] = p.torque[i] = Vec3{};
     }
     const std::uint32_t b = list.phase_blocks[k];
     BlockDiagnostics& diag = state.block_diagnostics[b];
     diag = BlockDiagnostics{};
     pair_forces_of_block(in, slices, b, vectorised, diag);
     std::atomic_ref<std::uint32_t>(done[b]).store(now, std::memory_order_release);
-  }
-}
-
-void zero_forces(State& state) {
-  ParticleStore& p = state.particles;
-  const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
-    const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
-    for (std::size_t i = b * kReduceBlock; i < end; ++i) p.force[i] = p.torque[i] = Vec3{};
   }
 }
 
@@ -474,9 +474,7 @@ void check_guards(const Model& model, const State& state) {
 
 }  // namespace
 
-namespace {
-// The forces into zeroed force and torque arrays.
-void add_forces(const Model& model, State& state) {
+void compute_forces(const Model& model, State& state) {
   {
     PhaseTimer t{state.timers, kPhasePairForces};
     pair_forces(model, state);
@@ -485,15 +483,6 @@ void add_forces(const Model& model, State& state) {
     PhaseTimer t{state.timers, kPhaseWallForces};
     wall_forces(model, state);
   }
-}
-}  // namespace
-
-void compute_forces(const Model& model, State& state) {
-  {
-    PhaseTimer t{state.timers, kPhasePairForces};
-    zero_forces(state);
-  }
-  add_forces(model, state);
 }
 
 namespace {
@@ -570,7 +559,7 @@ void step(const Model& model, State& state) {
   state.time = static_cast<double>(state.step) * model.time_step;
   update_poses(model, state);
   keep_neighbors(model, state, moved, true);
-  add_forces(model, state);  // kick_and_drift zeroed force and torque
+  compute_forces(model, state);
   {
     PhaseTimer t{state.timers, kPhaseIntegrate};
     kick_and_scan(model, state);

@@ -155,7 +155,7 @@ std::size_t NeighborList::bytes() const {
   return capacity_bytes(row_length) + capacity_bytes(row_lane) + capacity_bytes(lane_row) +
          capacity_bytes(slice_start) + capacity_bytes(neighbors) + capacity_bytes(springs) +
          capacity_bytes(built_at) + capacity_bytes(phase_start) + capacity_bytes(phase_blocks) +
-         capacity_bytes(after_start) + capacity_bytes(after);
+         capacity_bytes(after_start) + capacity_bytes(after) + capacity_bytes(firsts_start) + capacity_bytes(firsts);
 }
 
 std::size_t SpringCarry::bytes() const {
@@ -310,14 +310,19 @@ void plan_phases(NeighborList& list) {
   // of each block it adds into. Every particle block then takes its writers
   // in phase order, as the phases would give, without waiting for a whole
   // phase to end.
+  // The first writer of a particle block zeroes its forces, so that no pass
+  // of its own is needed and the lines are written by the thread about to use them.
   std::vector<std::uint32_t> last_writer(blocks, 0xFFFFFFFFu);
   list.after_start.assign(1, 0);
   list.after.clear();
+  list.firsts_start.assign(1, 0);
+  list.firsts.clear();
   for (std::uint32_t b : list.phase_blocks) {
     auto wait_for = [&](std::uint32_t t) {
       const std::uint32_t w = last_writer[t];
-      if (w != 0xFFFFFFFFu && std::find(list.after.begin() + list.after_start.back(), list.after.end(), w) ==
-                                  list.after.end())
+      if (w == 0xFFFFFFFFu)
+        list.firsts.push_back(t);
+      else if (std::find(list.after.begin() + list.after_start.back(), list.after.end(), w) == list.after.end())
         list.after.push_back(w);
       last_writer[t] = b;
     };
@@ -325,6 +330,7 @@ void plan_phases(NeighborList& list) {
     for (std::uint32_t t : targets[b])
       if (t != b) wait_for(t);
     list.after_start.push_back(static_cast<std::uint32_t>(list.after.size()));
+    list.firsts_start.push_back(static_cast<std::uint32_t>(list.firsts.size()));
   }
 }
 

@@ -81,6 +81,10 @@ struct NeighborList {
   // after[after_start[k] .. after_start[k + 1]).
   std::vector<std::uint32_t> after_start;
   std::vector<std::uint32_t> after;
+  // For phase_blocks[k]: the particle blocks it is the first to add into,
+  // which it zeroes before it starts, in firsts[firsts_start[k] .. [k + 1]).
+  std::vector<std::uint32_t> firsts_start;
+  std::vector<std::uint32_t> firsts;
 
   std::size_t entry_count() const { return entries; }
   std::size_t row_count() const { return row_length.size(); }
