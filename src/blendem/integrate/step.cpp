@@ -4,9 +4,9 @@
 
 #include <atomic>
 #include <chrono>
-#include <thread>
 #include <cmath>
 #include <sstream>
+#include <thread>
 
 #include "blendem/core/reduce.hpp"
 #include "blendem/integrate/force_kernels.hpp"
@@ -106,14 +106,15 @@ void pair_forces_of_block(const PairSliceIn& in, std::size_t slices, std::size_t
 }
 
 // Sets force and torque to the particle–particle forces (each particle block
-// is zeroed by the first block that adds into it). The list holds each pair once,
-// from the lower index, and orders the blocks in phases whose blocks add into
-// disjoint particles (plan_phases). Each thread takes its own blocks in that
-// order, each waiting only until the blocks it depends on (the previous writer
-// of each particle block it adds into) are done (no deadlock: the earliest
-// unfinished block's thread is at it, and all it waits for comes earlier): every particle block takes its
-// writers in phase order, so the order of the sums into each particle is
-// fixed by the list alone, the same on any thread count.
+// is zeroed by the first block that adds into it). The list holds each pair
+// once, from the lower index, and orders the blocks in phases whose blocks add
+// into disjoint particles (plan_phases). Each thread takes its own blocks in
+// that order, waiting only until the blocks each depends on (the previous
+// writer of each particle block it adds into) are done; no deadlock, since the
+// earliest unfinished block's thread is at it and all it waits for comes
+// earlier. Every particle block takes its writers in phase order, so the order
+// of the sums into each particle is fixed by the list alone, the same on any
+// thread count.
 void pair_forces(const Model& model, State& state) {
   ParticleStore& p = state.particles;
   PairSliceIn in;
