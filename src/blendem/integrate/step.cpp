@@ -138,28 +138,30 @@ void pair_forces(const Model& model, State& state) {
   std::uint32_t* done = state.pair_block_done.data();
   const std::size_t blocks = state.block_diagnostics.size();
 #pragma omp parallel
-  for (std::size_t k = 0; k < count; ++k) {
+  {
     // Each thread its own contiguous run of blocks, as the other phases'
     // static loops share them out: the forces it adds stay in its cache for
     // the kick that reads them.
     const std::size_t threads = omp_get_num_threads(), t = omp_get_thread_num();
     const std::size_t share = blocks / threads, extra = blocks % threads;
     const std::size_t lo = t * share + std::min(t, extra), hi = lo + share + (t < extra);
-    if (list.phase_blocks[k] < lo || list.phase_blocks[k] >= hi) continue;
-    for (std::uint32_t e = list.after_start[k]; e < list.after_start[k + 1]; ++e) {
-      const std::atomic_ref<std::uint32_t> flag(done[list.after[e]]);
-      for (unsigned spins = 0; flag.load(std::memory_order_acquire) != now; ++spins)
-        if (spins > 64) std::this_thread::yield();
+    for (std::size_t k = 0; k < count; ++k) {
+      if (list.phase_blocks[k] < lo || list.phase_blocks[k] >= hi) continue;
+      for (std::uint32_t e = list.after_start[k]; e < list.after_start[k + 1]; ++e) {
+        const std::atomic_ref<std::uint32_t> flag(done[list.after[e]]);
+        for (unsigned spins = 0; flag.load(std::memory_order_acquire) != now; ++spins)
+          if (spins > 64) std::this_thread::yield();
+      }
+      for (std::uint32_t e = list.firsts_start[k]; e < list.firsts_start[k + 1]; ++e) {
+        const std::size_t first = list.firsts[e] * kReduceBlock, end = std::min(p.size(), first + kReduceBlock);
+        for (std::size_t i = first; i < end; ++i) p.force[i] = p.torque[i] = Vec3{};
+      }
+      const std::uint32_t b = list.phase_blocks[k];
+      BlockDiagnostics& diag = state.block_diagnostics[b];
+      diag = BlockDiagnostics{};
+      pair_forces_of_block(in, slices, b, vectorised, diag);
+      std::atomic_ref<std::uint32_t>(done[b]).store(now, std::memory_order_release);
     }
-    for (std::uint32_t e = list.firsts_start[k]; e < list.firsts_start[k + 1]; ++e) {
-      const std::size_t first = list.firsts[e] * kReduceBlock, end = std::min(p.size(), first + kReduceBlock);
-      for (std::size_t i = first; i < end; ++i) p.force[i] = p.torque[i] = Vec3{};
-    }
-    const std::uint32_t b = list.phase_blocks[k];
-    BlockDiagnostics& diag = state.block_diagnostics[b];
-    diag = BlockDiagnostics{};
-    pair_forces_of_block(in, slices, b, vectorised, diag);
-    std::atomic_ref<std::uint32_t>(done[b]).store(now, std::memory_order_release);
   }
 }
 

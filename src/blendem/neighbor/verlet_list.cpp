@@ -257,12 +257,11 @@ void pad_tail(NeighborList& list) {
 // into disjoint sets of particles: a block adds into its own rows and into
 // its partners' blocks (its targets). Greedy colouring in block order, so the
 // phases depend on the list alone. A block that finds none of 64 colours
-// free runs alone, in a phase of its own after them.
+// free gets a phase of its own after them.
 void plan_phases(NeighborList& list) {
-  const std::size_t rows = list.row_count();
-  const std::size_t blocks = (rows + kReduceBlock - 1) / kReduceBlock;
+  const std::size_t blocks = reduce_block_count(list.row_count());
   constexpr std::size_t kBlockSlices = kReduceBlock / kSliceRows;
-  // Each block's targets, as runs in one array.
+  // Each block's targets, each once.
   std::vector<std::vector<std::uint32_t>> targets(blocks);
 #pragma omp parallel
   {
