@@ -1,6 +1,9 @@
 #include "blendem/neighbor/verlet_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <memory>
 #include <stdexcept>
@@ -10,6 +13,9 @@
 namespace blendem {
 
 namespace {
+
+// In NeighborList::found, the flag of a partner that touches the row's particle.
+constexpr std::uint32_t kTouchBit = 0x80000000u;
 
 template <class T>
 std::size_t capacity_bytes(const std::vector<T>& v) {
@@ -107,10 +113,10 @@ struct RowScratch {
 // Calls visit(i, row, touch, length) for every particle i, cell by cell (a
 // cell's particles share their candidates), on the calling threads: row[q] is
 // its q-th neighbor above it in for_each_candidate's order, touch[q] whether
-// the two touch (the pair kernel's test).
-template <class Visit>
+// the two touch (the pair kernel's test). Each thread then calls finish().
+template <class Visit, class Finish>
 void for_each_row(const CellGrid& grid, std::span<const Vec3> positions, std::span<const double> radius, double skin,
-                  Visit&& visit) {
+                  Visit&& visit, Finish&& finish) {
   const std::ptrdiff_t cells = static_cast<std::ptrdiff_t>(grid.cell_count());
 #pragma omp parallel
   {
@@ -146,6 +152,7 @@ void for_each_row(const CellGrid& grid, std::span<const Vec3> positions, std::sp
         visit(i, t.long_row.data(), t.long_touch.data(), static_cast<std::uint32_t>(t.long_row.size()));
       }
     }
+    finish();
   }
 }
 
@@ -155,7 +162,8 @@ std::size_t NeighborList::bytes() const {
   return capacity_bytes(row_length) + capacity_bytes(row_lane) + capacity_bytes(lane_row) +
          capacity_bytes(slice_start) + capacity_bytes(neighbors) + capacity_bytes(springs) +
          capacity_bytes(built_at) + capacity_bytes(phase_start) + capacity_bytes(phase_blocks) +
-         capacity_bytes(after_start) + capacity_bytes(after) + capacity_bytes(firsts_start) + capacity_bytes(firsts);
+         capacity_bytes(after_start) + capacity_bytes(after) + capacity_bytes(firsts_start) + capacity_bytes(firsts) +
+         capacity_bytes(found);
 }
 
 std::size_t SpringCarry::bytes() const {
@@ -419,13 +427,45 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
                          double skin, std::span<const std::uint32_t> old_index, const SpringCarry& carry,
                          NeighborList& list, bool touching_only) {
   const std::size_t n = positions.size();
+  if (n > kTouchBit) throw std::runtime_error("too many particles for the neighbor list (2³¹ at most)");
   list.skin = skin;
   list.row_length.resize(n);
 
-  for_each_row(grid, positions, radius, skin,
-               [&](std::uint32_t i, const std::uint32_t*, const std::uint8_t*, std::uint32_t length) {
-                 list.row_length[i] = length;
-               });
+  // One search: the rows go into list.found as they are found (a row's
+  // particle and length, then its partners with the touch flag in the top
+  // bit), each thread copying its rows there a few thousand words at a time,
+  // and are laid into the slices once the lengths are known. A second search
+  // instead took a quarter of the mixer's rebuild (BENCHMARKS.md, session 10).
+  // found is sized by the last build; when it is short, the search is run again
+  // into one of the size it needed.
+  std::vector<std::uint32_t>& found = list.found;
+  std::size_t need = 2 * n + std::max(list.entries, 4 * n);
+  std::atomic<std::size_t> used{0};
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    size_for_reuse(found, std::max(found.size(), need));
+    found.resize(found.capacity());  // all of it: the slack is what a longer list may take
+    used = 0;
+    std::vector<std::vector<std::uint32_t>> local(static_cast<std::size_t>(omp_get_max_threads()));
+    auto flush = [&](std::vector<std::uint32_t>& mine) {
+      const std::size_t at = used.fetch_add(mine.size(), std::memory_order_relaxed);
+      if (at + mine.size() <= found.size()) std::copy(mine.begin(), mine.end(), found.begin() + at);
+      mine.clear();
+    };
+    for_each_row(
+        grid, positions, radius, skin,
+        [&](std::uint32_t i, const std::uint32_t* row, const std::uint8_t* touch, std::uint32_t length) {
+          std::vector<std::uint32_t>& mine = local[omp_get_thread_num()];
+          mine.push_back(i);
+          mine.push_back(length);
+          for (std::uint32_t q = 0; q < length; ++q) mine.push_back(row[q] | (touch[q] ? kTouchBit : 0u));
+          list.row_length[i] = length;
+          if (mine.size() >= 4096) flush(mine);
+        },
+        [&] { flush(local[omp_get_thread_num()]); });
+    if (used <= found.size()) break;
+    need = used;
+  }
+  const std::size_t found_words = used;
   lay_out_slices(list);
   zero_springs(list);
 
@@ -433,19 +473,19 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
   auto old_of = [&](std::uint32_t j) { return old_index.empty() ? j : old_index[j]; };
   // Row i's entries (its partners `row[0 .. length)`) and their springs; with
   // `touching_only`, only the entries whose `touch` is set take theirs.
-  auto fill_row = [&](std::uint32_t i, const std::uint32_t* row, const std::uint8_t* touch) {
+  auto fill_row = [&](std::uint32_t i, const std::uint32_t* entry) {
     const std::uint32_t length = list.row_length[i];
     pad_lane(list, list.row_lane[i]);
     std::uint32_t* const slots = list.neighbors.data() + list.slot(i, 0);
-    for (std::uint32_t q = 0; q < length; ++q) slots[q * kSliceRows] = row[q];
+    for (std::uint32_t q = 0; q < length; ++q) slots[q * kSliceRows] = entry[q] & ~kTouchBit;
     if (!has_history) return;
     // Each entry takes the live spring of its pair, if there was one (a pair
     // listed then and out of reach now loses it, as it would have opened); the
     // carry holds it from the lower old index's side.
     const std::uint32_t old_i = old_of(i);
     for (std::uint32_t q = 0; q < length; ++q) {
-      if (touching_only && !touch[q]) continue;
-      const std::uint32_t old_j = old_of(row[q]);
+      if (touching_only && !(entry[q] & kTouchBit)) continue;
+      const std::uint32_t old_j = old_of(entry[q] & ~kTouchBit);
       const bool own_side = old_i < old_j;
       const std::uint32_t owner = own_side ? old_i : old_j, partner = own_side ? old_j : old_i;
       for (std::uint32_t p = carry.offsets[owner]; p < carry.offsets[owner + 1]; ++p)
@@ -455,10 +495,16 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
         }
     }
   };
-  for_each_row(grid, positions, radius, skin,
-               [&](std::uint32_t i, const std::uint32_t* row, const std::uint8_t* touch, std::uint32_t) {
-                 fill_row(i, row, touch);
-               });
+  // Rows of different particles fill different slots, so the found rows may
+  // be laid in any order: each thread takes those starting in its share of
+  // found (a row starts where the previous one ended).
+#pragma omp parallel
+  {
+    const std::size_t threads = omp_get_num_threads(), t = omp_get_thread_num();
+    const std::size_t from = found_words * t / threads, to = found_words * (t + 1) / threads;
+    for (std::size_t e = 0; e < to; e += 2 + found[e + 1])
+      if (e >= from) fill_row(found[e], found.data() + e + 2);
+  }
   pad_tail(list);
   plan_phases(list);
   list.built_at.assign(positions.begin(), positions.end());

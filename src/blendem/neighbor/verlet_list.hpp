@@ -85,6 +85,9 @@ struct NeighborList {
   // which it zeroes before it starts, in firsts[firsts_start[k] .. [k + 1]).
   std::vector<std::uint32_t> firsts_start;
   std::vector<std::uint32_t> firsts;
+  // Scratch of build_neighbor_list, kept from build to build so that no build
+  // allocates it afresh: the rows its search found.
+  std::vector<std::uint32_t> found;
 
   std::size_t entry_count() const { return entries; }
   std::size_t row_count() const { return row_length.size(); }
