@@ -435,7 +435,7 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
   // particle and length, then its partners with the touch flag in the top
   // bit), each thread copying its rows there a few thousand words at a time,
   // and are laid into the slices once the lengths are known. A second search
-  // instead took a quarter of the mixer's rebuild (BENCHMARKS.md, session 10).
+  // instead cost a quarter of the mixer's neighbor phase (BENCHMARKS.md, session 10).
   // found is sized by the last build; when it is short, the search is run again
   // into one of the size it needed.
   std::vector<std::uint32_t>& found = list.found;
