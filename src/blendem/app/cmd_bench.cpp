@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-
-#include "blendem/core/reduce.hpp"
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +11,7 @@
 
 #include "blendem/analysis/bed_indices.hpp"
 #include "blendem/app/commands.hpp"
+#include "blendem/core/reduce.hpp"
 #include "blendem/core/version.hpp"
 #include "blendem/integrate/step.hpp"
 #include "blendem/io/cache_dir.hpp"

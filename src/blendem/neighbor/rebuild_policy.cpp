@@ -1,6 +1,5 @@
 #include "blendem/neighbor/rebuild_policy.hpp"
 
-
 namespace blendem {
 
 RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, SpringCarry& carry,

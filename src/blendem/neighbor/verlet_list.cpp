@@ -441,11 +441,11 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
   std::vector<std::uint32_t>& found = list.found;
   std::size_t need = 2 * n + std::max(list.entries, 4 * n);
   std::atomic<std::size_t> used{0};
+  std::vector<std::vector<std::uint32_t>> local(static_cast<std::size_t>(omp_get_max_threads()));
   for (int attempt = 0; attempt < 2; ++attempt) {
     size_for_reuse(found, std::max(found.size(), need));
     found.resize(found.capacity());  // all of it: the slack is what a longer list may take
     used = 0;
-    std::vector<std::vector<std::uint32_t>> local(static_cast<std::size_t>(omp_get_max_threads()));
     auto flush = [&](std::vector<std::uint32_t>& mine) {
       const std::size_t at = used.fetch_add(mine.size(), std::memory_order_relaxed);
       if (at + mine.size() <= found.size()) std::copy(mine.begin(), mine.end(), found.begin() + at);
