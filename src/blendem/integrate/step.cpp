@@ -83,6 +83,22 @@ void note_pair_terms(BlockDiagnostics& diag, std::uint32_t i, std::uint32_t cont
 // Blocks are whole windows of lanes, so that each slice is one block's.
 static_assert(kReduceBlock % kLaneWindow == 0);
 
+// How many slices ahead the partners' kinematics are fetched: the kernel's
+// loads of them are scattered, and the CPU's own prefetchers do not see them
+// coming. Two slices (some 140 partners) ahead took the pair phase 5–14%
+// faster than none, one or four (BENCHMARKS.md, session 11).
+constexpr std::size_t kPrefetchSlices = 2;
+
+void prefetch_partners(const PairSliceIn& in, std::size_t s) {
+  const ParticleView& p = in.particles;
+  for (std::uint32_t e = in.list.slice_start[s]; e < in.list.slice_start[s + 1]; ++e) {
+    const std::uint32_t j = in.list.neighbors[e];
+    __builtin_prefetch(&p.position[j]);
+    __builtin_prefetch(&p.velocity[j]);
+    __builtin_prefetch(&p.angular_velocity[j]);
+  }
+}
+
 // The rows of block b, slice by slice (pair_slice.hpp): each row's own sums
 // are added to its particle, whose force holds the reactions it took so far.
 void pair_forces_of_block(const PairSliceIn& in, std::size_t slices, std::size_t b, bool vectorised,
@@ -91,6 +107,7 @@ void pair_forces_of_block(const PairSliceIn& in, std::size_t slices, std::size_t
   const ParticleView& p = in.particles;
   constexpr std::size_t kBlockSlices = kReduceBlock / kSliceRows;
   for (std::size_t s = b * kBlockSlices; s < std::min(slices, (b + 1) * kBlockSlices); ++s) {
+    if (s + kPrefetchSlices < slices) prefetch_partners(in, s + kPrefetchSlices);
     if (vectorised)
       evaluate_pair_slice(in, static_cast<std::uint32_t>(s), sums);
     else
