@@ -70,22 +70,29 @@ std::uint64_t spread_bits(std::uint64_t v) {
 }  // namespace
 
 std::vector<std::uint32_t> CellGrid::morton_order() const {
+  // Only the cells that hold particles need a place on the curve (a mixer's
+  // grid has ten times more cells than beads), and their keys are sorted by
+  // value, not through an index into a key array: the re-sort of a 400 000-bead
+  // mixer took 340 ms with all its 3.5 million cells sorted indirectly.
+  struct Keyed {
+    std::uint64_t key;
+    std::uint32_t cell;
+  };
+  std::vector<Keyed> filled;
+  filled.reserve(particles.size());
   const std::size_t cells = cell_count();
-  std::vector<std::uint64_t> key(cells);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(cells); ++c) {
+  for (std::size_t c = 0; c < cells; ++c) {
+    if (cell_start[c + 1] == cell_start[c]) continue;
     const std::uint64_t x = c % nx, y = c / nx % ny, z = c / (static_cast<std::size_t>(nx) * ny);
     // Distinct cells have distinct keys (at most 2²¹ cells a side, configure's
     // cap keeps far below): the order is fixed.
-    key[c] = spread_bits(x) | spread_bits(y) << 1 | spread_bits(z) << 2;
+    filled.push_back({spread_bits(x) | spread_bits(y) << 1 | spread_bits(z) << 2, static_cast<std::uint32_t>(c)});
   }
-  std::vector<std::uint32_t> order(cells);
-  for (std::size_t c = 0; c < cells; ++c) order[c] = static_cast<std::uint32_t>(c);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  std::sort(filled.begin(), filled.end(), [](const Keyed& a, const Keyed& b) { return a.key < b.key; });
   std::vector<std::uint32_t> out;
   out.reserve(particles.size());
-  for (std::uint32_t c : order)
-    out.insert(out.end(), particles.begin() + cell_start[c], particles.begin() + cell_start[c + 1]);
+  for (const Keyed& f : filled)
+    out.insert(out.end(), particles.begin() + cell_start[f.cell], particles.begin() + cell_start[f.cell + 1]);
   return out;
 }
 
