@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 
 #include "blendem/particles/particle_store.hpp"
 
@@ -69,6 +70,16 @@ TEST(ParticleStore, IdentityAndEmptyPermutations) {
   std::iota(identity.begin(), identity.end(), 0u);
   expect_permuted(identity);
   expect_permuted({});
+}
+
+// A repeated index or one past the end would send the cycle walk round forever.
+TEST(ParticleStore, AnOrderThatIsNoPermutationIsRefused) {
+  ParticleStore p = numbered(4);
+  EXPECT_THROW(p.apply_permutation(std::vector<std::uint32_t>{1, 1, 2, 3}), std::invalid_argument);
+  p = numbered(4);
+  EXPECT_THROW(p.apply_permutation(std::vector<std::uint32_t>{1, 2, 3, 4}), std::invalid_argument);
+  p = numbered(4);
+  EXPECT_THROW(p.apply_permutation(std::vector<std::uint32_t>{0, 1, 2}), std::invalid_argument);
 }
 
 }  // namespace

@@ -125,9 +125,12 @@ int bench_command(const BenchOptions& options) {
   const double part_rest = bytes / n - part_particles - part_list - part_carry;
   std::printf("    of which particles %.0f, neighbor list %.0f, spring carry %.0f, grid and the rest %.0f\n",
               part_particles, part_list, part_carry, part_rest);
-  const double slots = state.neighbors.slice_start.empty() ? 0.0 : static_cast<double>(state.neighbors.slice_start.back());
-  std::printf("  contacts per particle %.2f particle-particle + %.3f wall (listed pairs %.2f a bead, each once; %.2f slots with padding)\n",
-              coordination, wall_contacts, state.neighbors.entry_count() / n, slots / n);
+  const double slots =
+      state.neighbors.slice_start.empty() ? 0.0 : static_cast<double>(state.neighbors.slice_start.back());
+  std::printf(
+      "  contacts per particle %.2f particle-particle + %.3f wall (listed pairs %.2f a bead, each once; %.2f slots "
+      "with padding)\n",
+      coordination, wall_contacts, state.neighbors.entry_count() / n, slots / n);
   std::printf("  list rebuilds         %llu\n", static_cast<unsigned long long>(state.rebuilds - rebuilds_before));
   std::size_t fewest = 0, most = 0;
   for (std::size_t k = 0; k < state.neighbors.phase_count(); ++k) {

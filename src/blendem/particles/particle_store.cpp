@@ -1,5 +1,7 @@
 #include "blendem/particles/particle_store.hpp"
 
+#include <stdexcept>
+
 namespace blendem {
 
 void ParticleStore::resize(std::size_t n) {
@@ -47,6 +49,7 @@ namespace {
 // on the project's VM, against 1.5 ms of copying).
 template <class T>
 void permute(std::vector<T>& values, std::span<const std::uint32_t> order, std::vector<bool>& placed) {
+  if (order.size() != values.size()) throw std::invalid_argument("apply_permutation: the order has the wrong size");
   placed.assign(order.size(), false);
   for (std::size_t start = 0; start < order.size(); ++start) {
     if (placed[start]) continue;
@@ -59,6 +62,8 @@ void permute(std::vector<T>& values, std::span<const std::uint32_t> order, std::
         values[i] = carried;
         break;
       }
+      // Not a permutation: the walk would never close its cycle.
+      if (from >= order.size() || placed[from]) throw std::invalid_argument("apply_permutation: not a permutation");
       values[i] = values[from];
       i = from;
     }
@@ -88,8 +93,8 @@ void ParticleStore::apply_permutation(std::span<const std::uint32_t> order) {
 std::size_t ParticleStore::bytes() const {
   return capacity_bytes(id) + capacity_bytes(type) + capacity_bytes(radius) + capacity_bytes(inv_mass) +
          capacity_bytes(inv_inertia) + capacity_bytes(position) + capacity_bytes(velocity) +
-         capacity_bytes(angular_velocity) + capacity_bytes(force) + capacity_bytes(torque) +
-         capacity_bytes(wall_set) + capacity_bytes(wall_pool) + capacity_bytes(wall_pool_spare);
+         capacity_bytes(angular_velocity) + capacity_bytes(force) + capacity_bytes(torque) + capacity_bytes(wall_set) +
+         capacity_bytes(wall_pool) + capacity_bytes(wall_pool_spare);
 }
 
 }  // namespace blendem

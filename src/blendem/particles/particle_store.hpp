@@ -60,7 +60,8 @@ struct ParticleStore {
   // Drops the sets whose slots are all free and packs the others in bead order.
   void compact_wall_sets();
   void resize(std::size_t n);
-  // Reorders every array so that new index i holds what old index order[i] held.
+  // Reorders every array so that new index i holds what old index order[i] held;
+  // `order` must be a permutation of 0 .. size() − 1 (std::invalid_argument otherwise).
   void apply_permutation(std::span<const std::uint32_t> order);
   // Bytes held by the arrays (capacity), for the memory figures of `bench`.
   std::size_t bytes() const;
