@@ -86,7 +86,8 @@ static_assert(kReduceBlock % kLaneWindow == 0);
 // How many slices ahead the partners' kinematics are fetched: the kernel's
 // loads of them are scattered, and the CPU's own prefetchers do not see them
 // coming. Two slices (some 140 partners) ahead took the pair phase 5–14%
-// faster than none, one or four (BENCHMARKS.md, session 11).
+// faster than none, one or four on one thread; on two threads of the
+// project's VM it neither gains nor loses (BENCHMARKS.md, session 11).
 constexpr std::size_t kPrefetchSlices = 2;
 
 void prefetch_partners(const PairSliceIn& in, std::size_t s) {
