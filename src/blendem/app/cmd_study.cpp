@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -153,6 +154,16 @@ int study_command(const StudyOptions& options) {
   for (const Job& j : jobs) to_run += j.action != Action::skip;
   std::printf("study %s: %zu cases (%zu finished already), %d at a time with %d threads each; output in %s\n",
               plan.name.c_str(), jobs.size(), jobs.size() - to_run, parallel, threads, out.c_str());
+  // Cases at once times threads each beyond the cores: every run waits on the
+  // others' threads at each phase of its step (a 2-thread run that took 35 s
+  // alone took 307 s beside another on a 2-core machine).
+  const long at_once = static_cast<long>(std::min<std::size_t>(static_cast<std::size_t>(parallel), to_run));
+  const long cores = static_cast<long>(std::thread::hardware_concurrency());
+  if (cores > 0 && at_once * threads > cores)
+    std::fprintf(stderr,
+                 "blendem: warning: %ld cases at once with %d threads each on %ld cores: each will run slower than "
+                 "alone; keep parallel × threads within the cores\n",
+                 at_once, threads, cores);
   for (const Job& j : jobs)
     std::printf("  %-40s %s\n", j.c.name.c_str(),
                 j.action == Action::skip     ? "finished (skipped)"

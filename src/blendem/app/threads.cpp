@@ -1,12 +1,22 @@
 #include <omp.h>
 
+#include <cstdio>
+
 #include "blendem/app/commands.hpp"
 
 namespace blendem {
 
 int apply_thread_count(int threads) {
   if (threads > 0) omp_set_num_threads(threads);
-  return omp_get_max_threads();
+  const int used = omp_get_max_threads(), cores = omp_get_num_procs();
+  // Threads beyond the cores wait on each other at every phase: a 100 000-bead
+  // bed ran 25% slower on 4 threads than on 2 on a 2-core machine, and a test
+  // that took 35 s alone took 307 s beside another 2-thread run.
+  if (used > cores)
+    std::fprintf(stderr,
+                 "blendem: warning: %d threads on %d cores: the run will be slower, not faster (--threads %d)\n", used,
+                 cores, cores);
+  return used;
 }
 
 }  // namespace blendem
