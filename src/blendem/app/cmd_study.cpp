@@ -2,7 +2,6 @@
 // processes (`blendem run`), skips the finished ones and resumes the stopped
 // ones, then writes each case's report and the cross-case report.
 #include <fcntl.h>
-#include <omp.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -159,7 +158,7 @@ int study_command(const StudyOptions& options) {
   // others' threads at each phase of its step (a 2-thread run that took 35 s
   // alone took 307 s beside another on a 2-core machine).
   const long at_once = static_cast<long>(std::min<std::size_t>(static_cast<std::size_t>(parallel), to_run));
-  const long cores = omp_get_num_procs();  // those this process may use, as `run` counts them
+  const long cores = usable_cores();
   if (cores > 0 && at_once * threads > cores)
     std::fprintf(stderr,
                  "blendem: warning: %ld cases at once with %d threads each on %ld cores: each will run slower than "

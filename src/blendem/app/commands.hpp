@@ -65,7 +65,10 @@ struct PlaceOptions {
 };
 int place_command(const PlaceOptions& options);
 
-// Applies --threads (0: OMP_NUM_THREADS or all cores); returns the count used.
+// Applies --threads (0: OMP_NUM_THREADS or all cores); returns the count used
+// and warns on stderr when it exceeds usable_cores().
 int apply_thread_count(int threads);
+// The cores this process may run on (its affinity).
+int usable_cores();
 
 }  // namespace blendem

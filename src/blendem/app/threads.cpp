@@ -6,9 +6,11 @@
 
 namespace blendem {
 
+int usable_cores() { return omp_get_num_procs(); }
+
 int apply_thread_count(int threads) {
   if (threads > 0) omp_set_num_threads(threads);
-  const int used = omp_get_max_threads(), cores = omp_get_num_procs();
+  const int used = omp_get_max_threads(), cores = usable_cores();
   // Threads beyond the cores wait on each other at every phase: a 100 000-bead
   // bed ran 25% slower on 4 threads than on 2 on a 2-core machine, and a test
   // that took 35 s alone took 307 s beside another 2-thread run.
