@@ -23,7 +23,8 @@ struct Setup {
   std::vector<Vec3> springs;
 };
 
-Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool clamp, unsigned seed) {
+Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool clamp, unsigned seed,
+                   double spread = 0.006) {
   Setup s;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -50,7 +51,7 @@ Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool cla
     p.radius[i] = 0.5 * m.diameter * scale;
     p.inv_mass[i] = 1 / (m.mass() * scale * scale * scale);
     p.inv_inertia[i] = 1 / (m.inertia() * scale * scale * scale * scale * scale);
-    p.position[i] = {0.006 * u(rng), 0.006 * u(rng), 0.006 * u(rng)};  // dense: most listed pairs overlap
+    p.position[i] = {spread * u(rng), spread * u(rng), spread * u(rng)};  // 0.006: most listed pairs overlap
     p.velocity[i] = {0.2 * u(rng), 0.2 * u(rng), 0.2 * u(rng)};
     p.angular_velocity[i] = {300 * u(rng), 300 * u(rng), 300 * u(rng)};
   }
@@ -204,6 +205,99 @@ TEST(PairSlice, TwoMaterialsBitwiseAsScalar) {
   expect_slices_match_scalar(2, false, DampingMass::effective, true, true);
   expect_slices_match_scalar(2, true, DampingMass::particle, true, false);
 }
+// The columns past a slice's touch width are skipped while their pairs are
+// apart with zero springs (pair_slice.cpp): the results must be those of
+// evaluating every column, bit for bit. Rows list their touching partners
+// first, as a build does; the touch widths are set one short of the truth,
+// so that some skipped-looking columns touch, and some pairs apart keep a
+// spring: both must be evaluated after all.
+TEST(PairSlice, ColumnsSkippedPastTheTouchWidthChangeNoBit) {
+  blendem::Setup s = random_setup(1, false, DampingMass::effective, true, 91, 0.007);
+  const ParticleStore& p = s.particles;
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t> touching(n, 0);
+  std::size_t kept_springs = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t first = s.offsets[i], end = s.offsets[i + 1];
+    auto touches = [&](std::uint32_t e) {
+      const double reach = p.radius[i] + p.radius[s.neighbors[e]];
+      return norm2(p.position[i] - p.position[s.neighbors[e]]) < reach * reach;
+    };
+    std::vector<std::pair<std::uint32_t, Vec3>> row;
+    for (std::uint32_t e = first; e < end; ++e)
+      if (touches(e)) row.push_back({s.neighbors[e], s.springs[e]}), ++touching[i];
+    for (std::uint32_t e = first; e < end; ++e)
+      if (!touches(e)) row.push_back({s.neighbors[e], e % 13 == 0 ? (++kept_springs, s.springs[e]) : Vec3{}});
+    for (std::uint32_t q = 0; q < row.size(); ++q)
+      s.neighbors[first + q] = row[q].first, s.springs[first + q] = row[q].second;
+  }
+  NeighborList every, skipping;
+  set_rows(s.offsets, s.neighbors, s.springs, every);
+  set_rows(s.offsets, s.neighbors, s.springs, skipping);
+  ASSERT_EQ(every.view().touch_width, nullptr);
+  skipping.touch_width.assign(skipping.slice_count(), 0);
+  // Columns past the width: all apart with zero springs, or not; live by a touch alone.
+  std::size_t skippable = 0, live_past = 0, touch_only = 0;
+  for (std::size_t sl = 0; sl < skipping.slice_count(); ++sl) {
+    std::uint32_t most = 0;
+    for (std::uint32_t l = 0; l < kSliceRows; ++l)
+      if (const std::uint32_t r = skipping.lane_row[sl * kSliceRows + l]; r != kNoRow)
+        most = std::max(most, touching[r]);
+    skipping.touch_width[sl] = most > 0 && sl % 2 ? most - 1 : most;
+    const std::uint32_t width = (skipping.slice_start[sl + 1] - skipping.slice_start[sl]) / kSliceRows;
+    for (std::uint32_t k = skipping.touch_width[sl]; k < width; ++k) {
+      bool spring = false, touch = false;
+      for (std::uint32_t l = 0; l < kSliceRows; ++l) {
+        const std::size_t e = skipping.slice_start[sl] + k * kSliceRows + l;
+        const std::uint32_t r = skipping.lane_row[sl * kSliceRows + l];
+        const std::uint32_t row = r != kNoRow ? r : skipping.lane_row[sl * kSliceRows];
+        const double reach = p.radius[row] + p.radius[skipping.neighbors[e]];
+        const bool touches =
+            skipping.neighbors[e] != row && norm2(p.position[row] - p.position[skipping.neighbors[e]]) < reach * reach;
+        // A contact past the width is a new one (no spring yet), so that only its touch makes the column live.
+        if (touches) set_spring(skipping.springs.data(), e, {}), set_spring(every.springs.data(), e, {});
+        spring = spring || norm2(skipping.spring(e)) != 0;
+        touch = touch || touches;
+      }
+      skippable += !spring && !touch;
+      live_past += spring || touch;
+      touch_only += touch && !spring;
+    }
+  }
+  EXPECT_GE(skippable, 3u);  // the skip is taken (5 columns with this seed)
+  EXPECT_GE(live_past, 3u);  // and refused (10)
+  EXPECT_GE(touch_only, 1u);
+  EXPECT_GT(kept_springs, 0u);
+
+  PairSliceIn in;
+  in.laws = s.materials.pair_law.data();
+  in.uniform_radius = p.radius[0];
+  in.dt = 1e-5;
+  ASSERT_TRUE(load_slice_laws(in));
+  ParticleStore every_particles = s.particles, skipping_particles = s.particles;
+  PairSliceIn every_in = in, skipping_in = in;
+  every_in.particles = view_of(every_particles), every_in.list = every.view();
+  skipping_in.particles = view_of(skipping_particles), skipping_in.list = skipping.view();
+  SliceSums a, b;
+  for (std::uint32_t sl = 0; sl < skipping.slice_count(); ++sl) {
+    evaluate_pair_slice(every_in, sl, a);
+    evaluate_pair_slice(skipping_in, sl, b);
+    for (std::uint32_t l = 0; l < kSliceRows; ++l) {
+      EXPECT_TRUE(same_bits(Vec3{a.fx[l], a.fy[l], a.fz[l]}, Vec3{b.fx[l], b.fy[l], b.fz[l]})) << sl << " " << l;
+      EXPECT_TRUE(same_bits(Vec3{a.tx[l], a.ty[l], a.tz[l]}, Vec3{b.tx[l], b.ty[l], b.tz[l]})) << sl << " " << l;
+      EXPECT_EQ(a.contacts[l], b.contacts[l]);
+      EXPECT_TRUE(same_bits(a.deepest[l], b.deepest[l]));
+      EXPECT_EQ(a.partner[l], b.partner[l]);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_TRUE(same_bits(every_particles.force[i], skipping_particles.force[i])) << "force " << i;
+    EXPECT_TRUE(same_bits(every_particles.torque[i], skipping_particles.torque[i])) << "torque " << i;
+  }
+  for (std::size_t k = 0; k < every.springs.size(); ++k)
+    EXPECT_TRUE(same_bits(every.springs[k], skipping.springs[k])) << "spring value " << k;
+}
+
 TEST(PairSlice, MoreMaterialsThanTheSlicesTakeFallsBack) {
   PairSliceIn in;
   MaterialTable table;

@@ -76,5 +76,41 @@ TEST(ListBuild, AReusedListGrowsItsBufferWhenTheRowsGetLonger) {
   }
 }
 
+// Each row lists its touching partners first, and each slice's touch width
+// is the most touching partners of its rows: no column past it touches at
+// the build (the pair kernel skips those columns while they stay apart).
+TEST(ListBuild, RowsListTheirTouchingPartnersFirstWithinTheSlicesTouchWidth) {
+  const std::vector<Vec3> x = lattice(3, 12, 1.5e-3);  // jittered 0.05 mm about touching: about half touch
+  NeighborList list;
+  build(x, 0.3e-3, list);
+  ASSERT_EQ(list.touch_width.size(), list.slice_count());
+  ASSERT_NE(list.view().touch_width, nullptr);
+  auto touches = [&](std::uint32_t i, std::uint32_t j) { return norm2(x[i] - x[j]) < 4 * kRadius * kRadius; };
+  std::size_t touching = 0, apart = 0, past = 0;
+  for (std::size_t s = 0; s < list.slice_count(); ++s) {
+    const std::uint32_t width = (list.slice_start[s + 1] - list.slice_start[s]) / kSliceRows;
+    std::uint32_t most = 0;
+    for (std::uint32_t l = 0; l < kSliceRows; ++l) {
+      const std::uint32_t i = list.lane_row[s * kSliceRows + l];
+      if (i == kNoRow) continue;
+      std::uint32_t t = 0;
+      bool seen_apart = false;
+      for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
+        const bool touch = touches(i, list.neighbors[list.slot(i, k)]);
+        EXPECT_FALSE(touch && seen_apart) << "row " << i << ": a touching partner after one apart";
+        seen_apart = seen_apart || !touch;
+        t += touch;
+        (touch ? touching : apart) += 1;
+      }
+      most = std::max(most, t);
+    }
+    EXPECT_EQ(list.touch_width[s], most) << "slice " << s;
+    past += width - list.touch_width[s];
+  }
+  EXPECT_GT(touching, x.size());
+  EXPECT_GT(apart, x.size());
+  EXPECT_GT(past, 0u);
+}
+
 }  // namespace
 }  // namespace blendem

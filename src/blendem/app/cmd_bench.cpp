@@ -131,6 +131,13 @@ int bench_command(const BenchOptions& options) {
       "  contacts per particle %.2f particle-particle + %.3f wall (listed pairs %.2f a bead, each once; %.2f slots "
       "with padding)\n",
       coordination, wall_contacts, state.neighbors.entry_count() / n, slots / n);
+  if (state.neighbors.touch_width.size() == state.neighbors.slice_count()) {
+    double past = 0;  // slots in the columns past each slice's touch width
+    for (std::size_t s = 0; s < state.neighbors.slice_count(); ++s)
+      past += static_cast<double>(state.neighbors.slice_start[s + 1] - state.neighbors.slice_start[s]) -
+              static_cast<double>(state.neighbors.touch_width[s]) * kSliceRows;
+    std::printf("  slots past the touch width %.2f a bead (apart at the build; skipped while still apart)\n", past / n);
+  }
   std::printf("  list rebuilds         %llu\n", static_cast<unsigned long long>(state.rebuilds - rebuilds_before));
   std::size_t fewest = 0, most = 0;
   for (std::size_t k = 0; k < state.neighbors.phase_count(); ++k) {

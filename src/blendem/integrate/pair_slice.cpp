@@ -92,9 +92,28 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
 
   const std::size_t base = in.list.slice_start[slice];
   const std::uint32_t width = static_cast<std::uint32_t>((in.list.slice_start[slice + 1] - base) / L);
+  const std::uint32_t touch_width = in.list.touch_width ? in.list.touch_width[slice] : width;
   for (std::uint32_t k = 0; k < width; ++k) {
     const std::uint32_t* __restrict partners = in.list.neighbors + base + k * L;
     double* __restrict spring = in.list.springs + 3 * (base + k * L);
+    // A column past the slice's touch width held pairs apart at the build;
+    // while they are still apart with zero springs, evaluating it would add
+    // ±0 everywhere and store +0 over +0, so it is skipped: the same bits.
+    if (k >= touch_width) {
+      std::uint64_t live = 0;
+#pragma omp simd reduction(| : live)
+      for (std::uint32_t l = 0; l < L; ++l) {
+        const std::int32_t i = own[l], j = static_cast<std::int32_t>(partners[l]);
+        const std::int32_t j3 = 3 * j;
+        const double reach = Ri_[l] + (kUniform ? R_all : radius[j]);
+        const double dx = xi_[l] - pos[j3], dy = yi_[l] - pos[j3 + 1], dz = zi_[l] - pos[j3 + 2];
+        const double dist2 = dx * dx + dy * dy + dz * dz;
+        const bool touching = (dist2 < reach * reach) & (j != i);
+        live |= static_cast<std::uint64_t>(touching) | std::bit_cast<std::uint64_t>(spring[l]) |
+                std::bit_cast<std::uint64_t>(spring[L + l]) | std::bit_cast<std::uint64_t>(spring[2 * L + l]);
+      }
+      if (live == 0) continue;
+    }
 #pragma omp simd
     for (std::uint32_t l = 0; l < L; ++l) {
       // Signed 32-bit indices: what the x86 gathers take (a list refuses more

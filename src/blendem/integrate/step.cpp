@@ -83,21 +83,43 @@ void note_pair_terms(BlockDiagnostics& diag, std::uint32_t i, std::uint32_t cont
 // Blocks are whole windows of lanes, so that each slice is one block's.
 static_assert(kReduceBlock % kLaneWindow == 0);
 
-// How many slices ahead the partners' kinematics are fetched: the kernel's
-// loads of them are scattered, and the CPU's own prefetchers do not see them
-// coming. Two slices (some 140 partners) ahead took the pair phase 5–14%
-// faster than none, one or four on one thread; on two threads of the
-// project's VM it neither gains nor loses (BENCHMARKS.md, session 11).
+// How many slices ahead the partners' kinematics and forces are fetched:
+// the kernel's loads of them are scattered, and the CPU's own prefetchers do
+// not see them coming. With the fetches, the pair phase took 8-12% less on
+// one and two threads; one, two, three or five slices ahead were alike
+// within 2% (BENCHMARKS.md, session 12).
 constexpr std::size_t kPrefetchSlices = 2;
+
+// GCC 12 drops __builtin_prefetch in prefetch_partners' loop as dead code
+// (session 11's binary held no prefetch at all), so on x86 the instruction
+// is written out.
+template <bool kWrite = false>
+inline void prefetch(const void* address) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if constexpr (kWrite)
+    asm volatile("prefetchw %0" : : "m"(*static_cast<const char*>(address)));
+  else
+    asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(address)));
+#else
+  __builtin_prefetch(address, kWrite ? 1 : 0);
+#endif
+}
 
 void prefetch_partners(const PairSliceIn& in, std::size_t s) {
   const ParticleView& p = in.particles;
-  for (std::uint32_t e = in.list.slice_start[s]; e < in.list.slice_start[s + 1]; ++e) {
+  const std::uint32_t first = in.list.slice_start[s], end = in.list.slice_start[s + 1];
+  // Past the touch width only the positions are read, while the pairs stay apart.
+  const std::uint32_t touching_end =
+      in.list.touch_width ? std::min(end, first + in.list.touch_width[s] * kSliceRows) : end;
+  for (std::uint32_t e = first; e < touching_end; ++e) {
     const std::uint32_t j = in.list.neighbors[e];
-    __builtin_prefetch(&p.position[j]);
-    __builtin_prefetch(&p.velocity[j]);
-    __builtin_prefetch(&p.angular_velocity[j]);
+    prefetch(&p.position[j]);
+    prefetch(&p.velocity[j]);
+    prefetch(&p.angular_velocity[j]);
+    prefetch<true>(&p.force[j]);
+    prefetch<true>(&p.torque[j]);
   }
+  for (std::uint32_t e = touching_end; e < end; ++e) prefetch(&p.position[in.list.neighbors[e]]);
 }
 
 // The rows of block b, slice by slice (pair_slice.hpp): each row's own sums

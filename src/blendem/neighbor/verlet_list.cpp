@@ -163,7 +163,7 @@ std::size_t NeighborList::bytes() const {
          capacity_bytes(slice_start) + capacity_bytes(neighbors) + capacity_bytes(springs) +
          capacity_bytes(built_at) + capacity_bytes(phase_start) + capacity_bytes(phase_blocks) +
          capacity_bytes(after_start) + capacity_bytes(after) + capacity_bytes(firsts_start) + capacity_bytes(firsts) +
-         capacity_bytes(found);
+         capacity_bytes(found) + capacity_bytes(touch_width) + capacity_bytes(row_touching);
 }
 
 std::size_t SpringCarry::bytes() const {
@@ -197,7 +197,7 @@ void deal_longest_first(const std::uint32_t* length, std::uint32_t count, std::u
   for (std::uint32_t q = 0; q < count; ++q) order[start[length[q]]++] = first + q;
 }
 
-// Deals each window's rows to its lanes, longest first (ties in index order),
+// Deals each window's rows to its lanes (most touching pairs first, then longest; ties in index order),
 // sizes the slices (each as wide as its longest row) and the slot arrays for
 // them; the slots' contents are left to the caller.
 void lay_out_slices(NeighborList& list) {
@@ -208,12 +208,25 @@ void lay_out_slices(NeighborList& list) {
   list.row_lane.resize(n);
   list.lane_row.assign(slices * kSliceRows, kNoRow);
   list.slice_start.assign(slices + 1, 0);
+  // Most touching pairs first, then longest first: the touching columns of a
+  // slice end together, and the columns past them, padding included, are
+  // mostly skipped (touch_width).
+  const bool dealt_by_touching = list.row_touching.size() == n;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t w = 0; w < sw; ++w) {
     const std::uint32_t first = static_cast<std::uint32_t>(w * kLaneWindow);
     const std::uint32_t count = static_cast<std::uint32_t>(std::min<std::size_t>(kLaneWindow, n - first));
     std::uint32_t order[kLaneWindow];
-    deal_longest_first(list.row_length.data() + first, count, first, order);
+    if (dealt_by_touching) {
+      std::uint32_t by_touching[kLaneWindow], length[kLaneWindow], rank[kLaneWindow];
+      for (std::uint32_t q = 0; q < count; ++q) length[q] = list.row_touching[first + q];
+      deal_longest_first(length, count, first, by_touching);
+      for (std::uint32_t q = 0; q < count; ++q) length[q] = list.row_length[by_touching[q]];
+      deal_longest_first(length, count, 0, rank);  // stable: equal lengths stay most touching first
+      for (std::uint32_t q = 0; q < count; ++q) order[q] = by_touching[rank[q]];
+    } else {
+      deal_longest_first(list.row_length.data() + first, count, first, order);
+    }
     for (std::uint32_t q = 0; q < count; ++q) {
       list.row_lane[order[q]] = first + q;
       list.lane_row[first + q] = order[q];
@@ -259,6 +272,25 @@ void zero_springs(NeighborList& list) {
 // The lanes past the last particle, all padding.
 void pad_tail(NeighborList& list) {
   for (std::size_t lane = list.row_length.size(); lane < list.lane_row.size(); ++lane) pad_lane(list, lane);
+}
+
+// Each slice's touch width: the most touching pairs of its rows (a count
+// of 255 stands for that many or more, when the slice is wider).
+void measure_touch_width(NeighborList& list) {
+  const std::size_t slices = list.slice_count();
+  list.touch_width.resize(slices);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(slices); ++s) {
+    const std::uint32_t width = (list.slice_start[s + 1] - list.slice_start[s]) / kSliceRows;
+    std::uint32_t most = 0;
+    const std::size_t first = static_cast<std::size_t>(s) * kSliceRows;
+    for (std::size_t lane = first; lane < first + kSliceRows; ++lane)
+      if (list.lane_row[lane] != kNoRow) {
+        const std::uint32_t t = list.row_touching[list.lane_row[lane]];
+        most = std::max(most, t == 255 ? width : t);
+      }
+    list.touch_width[s] = most;
+  }
 }
 
 // Groups the step's blocks (kReduceBlock rows) into phases whose blocks add
@@ -356,6 +388,7 @@ void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint3
               std::span<const Vec3> spring, NeighborList& list) {
   const std::size_t n = offsets.empty() ? 0 : offsets.size() - 1;
   list.row_length.resize(n);
+  list.row_touching.clear();  // unknown: the lanes are dealt by length alone
   for (std::size_t i = 0; i < n; ++i) list.row_length[i] = offsets[i + 1] - offsets[i];
   lay_out_slices(list);
   zero_springs(list);
@@ -367,6 +400,7 @@ void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint3
     }
   }
   pad_tail(list);
+  list.touch_width.clear();  // unknown: the kernel takes every column
   plan_phases(list);
 }
 
@@ -430,6 +464,7 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
   if (n > kTouchBit) throw std::runtime_error("too many particles for the neighbor list (2³¹ at most)");
   list.skin = skin;
   list.row_length.resize(n);
+  list.row_touching.resize(n);
 
   // One search: the rows go into list.found as they are found (a row's
   // particle and length, then its partners with the touch flag in the top
@@ -457,8 +492,17 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
           std::vector<std::uint32_t>& mine = local[omp_get_thread_num()];
           mine.push_back(i);
           mine.push_back(length);
-          for (std::uint32_t q = 0; q < length; ++q) mine.push_back(row[q] | (touch[q] ? kTouchBit : 0u));
+          // The touching partners first, so that a slice's last columns hold
+          // pairs apart, which the kernel may skip (touch_width).
+          for (std::uint32_t q = 0; q < length; ++q)
+            if (touch[q]) mine.push_back(row[q] | kTouchBit);
+          std::uint32_t touching = 0;
+          for (std::uint32_t q = 0; q < length; ++q) {
+            touching += touch[q] != 0;
+            if (!touch[q]) mine.push_back(row[q]);
+          }
           list.row_length[i] = length;
+          list.row_touching[i] = static_cast<std::uint8_t>(std::min<std::uint32_t>(touching, 255));
           if (mine.size() >= 4096) flush(mine);
         },
         [&] { flush(local[omp_get_thread_num()]); });
@@ -506,6 +550,7 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
       if (e >= from) fill_row(found[e], found.data() + e + 2);
   }
   pad_tail(list);
+  measure_touch_width(list);
   plan_phases(list);
   list.built_at.assign(positions.begin(), positions.end());
 }

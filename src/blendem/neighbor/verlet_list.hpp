@@ -43,6 +43,9 @@ struct ListView {
   const std::uint32_t* __restrict slice_start;
   const std::uint32_t* __restrict neighbors;
   double* __restrict springs;
+  // Per slice: its columns from this one on held no touching pair at the
+  // build (null: unknown, every column may touch).
+  const std::uint32_t* __restrict touch_width;
 };
 
 BLENDEM_HD inline std::size_t slot_of(const std::uint32_t* row_lane, const std::uint32_t* slice_start,
@@ -69,6 +72,10 @@ struct NeighborList {
   std::vector<std::uint32_t> slice_start;  // slices + 1: first slot of each slice
   std::vector<std::uint32_t> neighbors;    // per slot: partner's array index (padding: the row itself)
   std::vector<double> springs;             // 3 per slot, m: tangential spring; zero when not in contact
+  // Per slice: the most touching pairs any of its rows had at the build
+  // (each row lists those first), so that the kernel may skip the columns
+  // after them that are still apart. Empty when unknown (set_rows).
+  std::vector<std::uint32_t> touch_width;
   std::vector<Vec3> built_at;              // positions when the list was built
   double skin = 0;                         // m
   std::size_t entries = 0;                 // listed pairs, each once (padding not counted)
@@ -88,6 +95,7 @@ struct NeighborList {
   // Scratch of build_neighbor_list, kept from build to build so that no build
   // allocates it afresh: the rows its search found.
   std::vector<std::uint32_t> found;
+  std::vector<std::uint8_t> row_touching;  // per row: its touching pairs at the build (255: that many or more)
 
   std::size_t entry_count() const { return entries; }
   std::size_t row_count() const { return row_length.size(); }
@@ -98,7 +106,9 @@ struct NeighborList {
   }
   Vec3 spring(std::size_t slot) const { return spring_at(springs.data(), slot); }
   ListView view() {
-    return {row_length.data(), row_lane.data(), lane_row.data(), slice_start.data(), neighbors.data(), springs.data()};
+    return {row_length.data(), row_lane.data(),    lane_row.data(),
+            slice_start.data(), neighbors.data(),   springs.data(),
+            touch_width.size() == slice_count() ? touch_width.data() : nullptr};
   }
   std::size_t bytes() const;
 };
