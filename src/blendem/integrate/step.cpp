@@ -1,7 +1,5 @@
 #include "blendem/integrate/step.hpp"
 
-#include <omp.h>
-
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -148,13 +146,13 @@ void pair_forces_of_block(const PairSliceIn& in, std::size_t slices, std::size_t
 // Sets force and torque to the particle–particle forces (each particle block
 // is zeroed by the first block that adds into it). The list holds each pair
 // once, from the lower index, and orders the blocks in phases whose blocks add
-// into disjoint particles (plan_phases). Each thread takes its own blocks in
+// into disjoint particles (plan_phases). The threads take the blocks in
 // that order, waiting only until the blocks each depends on (the previous
-// writer of each particle block it adds into) are done; no deadlock, since the
-// earliest unfinished block's thread is at it and all it waits for comes
-// earlier. Every particle block takes its writers in phase order, so the order
-// of the sums into each particle is fixed by the list alone, the same on any
-// thread count.
+// writer of each particle block it adds into) are done; no deadlock, since
+// blocks are claimed in order: the earliest unfinished block's thread is at
+// it and all it waits for comes earlier. Every particle block takes its
+// writers in phase order, so the order of the sums into each particle is fixed
+// by the list alone, the same on any thread count.
 void pair_forces(const Model& model, State& state) {
   ParticleStore& p = state.particles;
   PairSliceIn in;
@@ -176,17 +174,15 @@ void pair_forces(const Model& model, State& state) {
     state.pair_block_done.assign(state.block_diagnostics.size(), 0), state.pair_evaluations = 1;
   const std::uint32_t now = state.pair_evaluations;
   std::uint32_t* done = state.pair_block_done.data();
-  const std::size_t blocks = state.block_diagnostics.size();
+  // The threads claim the blocks one by one in phase order: the next block
+  // is most often of the same phase as those being evaluated, so it seldom
+  // waits. (Each thread taking a fixed run of the blocks, as the other
+  // phases' static loops share them out, kept the threads waiting three to
+  // ten times longer: BENCHMARKS.md, session 12.)
+  std::atomic<std::size_t> next{0};
 #pragma omp parallel
   {
-    // Each thread its own contiguous run of blocks, as the other phases'
-    // static loops share them out: the forces it adds stay in its cache for
-    // the kick that reads them.
-    const std::size_t threads = omp_get_num_threads(), t = omp_get_thread_num();
-    const std::size_t share = blocks / threads, extra = blocks % threads;
-    const std::size_t lo = t * share + std::min(t, extra), hi = lo + share + (t < extra);
-    for (std::size_t k = 0; k < count; ++k) {
-      if (list.phase_blocks[k] < lo || list.phase_blocks[k] >= hi) continue;
+    for (std::size_t k; (k = next.fetch_add(1, std::memory_order_relaxed)) < count;) {
       for (std::uint32_t e = list.after_start[k]; e < list.after_start[k + 1]; ++e) {
         const std::atomic_ref<std::uint32_t> flag(done[list.after[e]]);
         for (unsigned spins = 0; flag.load(std::memory_order_acquire) != now; ++spins)
