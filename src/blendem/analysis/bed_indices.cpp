@@ -13,19 +13,28 @@ std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const
   container_box(model, lo, hi);
   const double d = model.materials.materials.at(0).diameter;
   const std::size_t n = p.size();
-  // Each bead's three labels (bit a: above the median plane along a), by array index.
+  // Each bead's three labels (bit a: above the median plane along a), by
+  // array index. Plain pointers: a byte store may alias anything, and through
+  // the vectors each iteration would reload them (10-16% of mixing_rows).
   std::vector<std::uint8_t> bits(n);
-  for (std::size_t i = 0; i < n; ++i) bits[i] = p.id[i] < labels.bits.size() ? labels.bits[p.id[i]] : 0;
+  const std::uint32_t* __restrict id = p.id.data();
+  const std::uint8_t* __restrict by_id = labels.bits.data();
+  std::uint8_t* __restrict out = bits.data();
+  const std::size_t ids = labels.bits.size();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) out[i] = id[i] < ids ? by_id[id[i]] : 0;
   // Unlike contacts of the three labellings in one pass over the neighbor
-  // list, each pair once (integer counts: the same on any thread count).
+  // list, each pair once (integer counts: the same on any thread count),
+  // slice by slice in the order the slots are stored (padding lists the row
+  // itself, and a lane with no row is all padding).
   const NeighborList& list = state.neighbors;
   std::uint64_t contacts = 0, unlike0 = 0, unlike1 = 0, unlike2 = 0;
-  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(std::min(n, list.row_count()));
+  const std::ptrdiff_t slices = list.row_count() == n ? static_cast<std::ptrdiff_t>(list.slice_count()) : 0;
 #pragma omp parallel for schedule(static) reduction(+ : contacts, unlike0, unlike1, unlike2)
-  for (std::ptrdiff_t i = 0; i < rows; ++i)
-    for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
-      const std::size_t j = list.neighbors[list.slot(i, k)];
-      if (j <= static_cast<std::size_t>(i)) continue;
+  for (std::ptrdiff_t s = 0; s < slices; ++s)
+    for (std::uint32_t e = list.slice_start[s]; e < list.slice_start[s + 1]; ++e) {
+      const std::size_t i = list.lane_row[s * kSliceRows + e % kSliceRows], j = list.neighbors[e];
+      if (i == kNoRow || j <= i) continue;
       const double reach = p.radius[i] + p.radius[j];
       if (norm2(p.position[i] - p.position[j]) >= reach * reach) continue;
       ++contacts;
@@ -36,11 +45,12 @@ std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const
     }
   const std::uint64_t unlike[3] = {unlike0, unlike1, unlike2};
   double y[3];  // the overall share of B per labelling, for the unlike-contact index
-  for (int a = 0; a < 3; ++a) {
-    std::size_t n_b = 0;
-    for (std::size_t i = 0; i < n; ++i) n_b += (bits[i] >> a) & 1;
-    y[a] = n ? static_cast<double>(n_b) / n : 0;
-  }
+  std::uint64_t n_b0 = 0, n_b1 = 0, n_b2 = 0;
+#pragma omp parallel for schedule(static) reduction(+ : n_b0, n_b1, n_b2)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
+    n_b0 += bits[i] & 1, n_b1 += (bits[i] >> 1) & 1, n_b2 += (bits[i] >> 2) & 1;
+  const std::uint64_t n_b[3] = {n_b0, n_b1, n_b2};
+  for (int a = 0; a < 3; ++a) y[a] = n ? static_cast<double>(n_b[a]) / n : 0;
   std::vector<MixingRow> rows_out;
   for (double ratio : settings.ratios) {
     const double side = cell_side_from_ratio(ratio, settings.reference_diameter > 0 ? settings.reference_diameter : d);
