@@ -83,9 +83,10 @@ static_assert(kReduceBlock % kLaneWindow == 0);
 
 // How many slices ahead the partners' kinematics and forces are fetched:
 // the kernel's loads of them are scattered, and the CPU's own prefetchers do
-// not see them coming. With the fetches, the pair phase took 8-12% less on
-// one and two threads; one, two, three or five slices ahead were alike
-// within 2% (BENCHMARKS.md, session 12).
+// not see them coming. With the fetches, the pair phase took 11-17% less on
+// one and two threads (beds and mixer); one, two, three or five slices ahead
+// were alike within 2%, and fetching only positions and velocities, or no
+// forces and torques, gained less (BENCHMARKS.md, session 12).
 constexpr std::size_t kPrefetchSlices = 2;
 
 // GCC 12 drops __builtin_prefetch in prefetch_partners' loop as dead code

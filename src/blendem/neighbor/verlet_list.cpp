@@ -197,9 +197,10 @@ void deal_longest_first(const std::uint32_t* length, std::uint32_t count, std::u
   for (std::uint32_t q = 0; q < count; ++q) order[start[length[q]]++] = first + q;
 }
 
-// Deals each window's rows to its lanes (most touching pairs first, then longest; ties in index order),
-// sizes the slices (each as wide as its longest row) and the slot arrays for
-// them; the slots' contents are left to the caller.
+// Deals each window's rows to its lanes, longest first, of equal lengths
+// those with the most touching pairs first (ties in index order), sizes the
+// slices (each as wide as its longest row) and the slot arrays for them; the
+// slots' contents are left to the caller.
 void lay_out_slices(NeighborList& list) {
   const std::size_t n = list.row_length.size();
   const std::size_t slices = (n + kSliceRows - 1) / kSliceRows;  // windows are whole slices but the last
@@ -208,9 +209,11 @@ void lay_out_slices(NeighborList& list) {
   list.row_lane.resize(n);
   list.lane_row.assign(slices * kSliceRows, kNoRow);
   list.slice_start.assign(slices + 1, 0);
-  // Most touching pairs first, then longest first: the touching columns of a
-  // slice end together, and the columns past them, padding included, are
-  // mostly skipped (touch_width).
+  // Of equal lengths, the most touching pairs first: then the touching
+  // columns of a slice end nearer together, and more of the columns past
+  // them are skipped (touch_width): 0.98 slots a bead of 4.35 on the 100 000
+  // bed, against 0.31 with ties in index order. Touching first, then longest,
+  // skipped more (2.39 of 5.28) but padded the list past the memory target.
   const bool dealt_by_touching = list.row_touching.size() == n;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t w = 0; w < sw; ++w) {
@@ -222,7 +225,7 @@ void lay_out_slices(NeighborList& list) {
       for (std::uint32_t q = 0; q < count; ++q) length[q] = list.row_touching[first + q];
       deal_longest_first(length, count, first, by_touching);
       for (std::uint32_t q = 0; q < count; ++q) length[q] = list.row_length[by_touching[q]];
-      deal_longest_first(length, count, 0, rank);  // stable: equal lengths stay most touching first
+      deal_longest_first(length, count, 0, rank);  // stable: of equal lengths, the most touching first
       for (std::uint32_t q = 0; q < count; ++q) order[q] = by_touching[rank[q]];
     } else {
       deal_longest_first(list.row_length.data() + first, count, first, order);
