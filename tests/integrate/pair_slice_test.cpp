@@ -208,9 +208,9 @@ TEST(PairSlice, TwoMaterialsBitwiseAsScalar) {
 // The columns past a slice's touch width are skipped while their pairs are
 // apart with zero springs (pair_slice.cpp): the results must be those of
 // evaluating every column, bit for bit. Rows list their touching partners
-// first, as a build does; the touch widths are set one short of the truth,
-// so that some skipped-looking columns touch, and some pairs apart keep a
-// spring: both must be evaluated after all.
+// first, as a build does; in every other slice the touch width is set one
+// short of the truth, so that some skipped-looking columns touch, and some
+// pairs apart keep a spring: both must be evaluated after all.
 TEST(PairSlice, ColumnsSkippedPastTheTouchWidthChangeNoBit) {
   blendem::Setup s = random_setup(1, false, DampingMass::effective, true, 91, 0.007);
   const ParticleStore& p = s.particles;

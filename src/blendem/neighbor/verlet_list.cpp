@@ -497,13 +497,11 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
           mine.push_back(length);
           // The touching partners first, so that a slice's last columns hold
           // pairs apart, which the kernel may skip (touch_width).
-          for (std::uint32_t q = 0; q < length; ++q)
-            if (touch[q]) mine.push_back(row[q] | kTouchBit);
           std::uint32_t touching = 0;
-          for (std::uint32_t q = 0; q < length; ++q) {
-            touching += touch[q] != 0;
+          for (std::uint32_t q = 0; q < length; ++q)
+            if (touch[q]) mine.push_back(row[q] | kTouchBit), ++touching;
+          for (std::uint32_t q = 0; q < length; ++q)
             if (!touch[q]) mine.push_back(row[q]);
-          }
           list.row_length[i] = length;
           list.row_touching[i] = static_cast<std::uint8_t>(std::min<std::uint32_t>(touching, 255));
           if (mine.size() >= 4096) flush(mine);
