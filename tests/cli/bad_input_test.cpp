@@ -171,6 +171,19 @@ TEST_F(BadCase, RuntimeGuardStopsWithADiagnosticAndExitCodeOne) {
   EXPECT_NE(summary.find("in contact with wall 'box'"), std::string::npos) << summary;
 }
 
+TEST_F(BadCase, BenchOfAStateThatAGuardStopsEndsWithAnErrorNotACrash) {
+  // A run folder stopped one step before its beads hit the floor too fast.
+  const fs::path out = dir / "edge";
+  std::ofstream(dir / "case.toml") << edited("initial_velocity = [0, 0, 0]", "initial_velocity = [0, -40, 0]");
+  ASSERT_EQ(run("run " + (dir / "case.toml").string() + " -q --stop-at-step 1 --out " + out.string()).code, 3);
+  const fs::path json = dir / "bench.json";
+  const Outcome o = run("bench --from-run " + out.string() + " -s 20 -t 1 --json " + json.string());
+  EXPECT_EQ(o.code, 1) << o.err;
+  EXPECT_NE(o.err.find("blendem: error: bench stopped by a runtime guard: overlap of"), std::string::npos) << o.err;
+  EXPECT_EQ(o.err.find("terminate"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(json)) << "no figures of a run that stopped";
+}
+
 TEST_F(BadCase, ExistingOutputIsNotOverwrittenWithoutForce) {
   const fs::path out = dir / "out";
   fs::create_directories(out);

@@ -84,17 +84,26 @@ int bench_command(const BenchOptions& options) {
   }
   Model& model = bed.model;
   State& state = bed.state;
-  if (options.from_run.empty()) initialize(model, state);
-  for (int s = 0; s < 10; ++s) step(model, state);  // warm the caches and the list
-  // A rebuild with the springs live, so that the spring carry holds its
-  // working size when the bytes are counted: a bed at rest may not rebuild in
-  // the timed steps.
-  rebuild_neighbors(model, state);
-  state.timers = PhaseTimers{};
-  const std::uint64_t rebuilds_before = state.rebuilds;
-  const auto start = std::chrono::steady_clock::now();
-  for (int s = 0; s < options.steps; ++s) step(model, state);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::uint64_t rebuilds_before = 0;
+  double wall = 0;
+  try {
+    if (options.from_run.empty()) initialize(model, state);
+    for (int s = 0; s < 10; ++s) step(model, state);  // warm the caches and the list
+    // A rebuild with the springs live, so that the spring carry holds its
+    // working size when the bytes are counted: a bed at rest may not rebuild in
+    // the timed steps.
+    rebuild_neighbors(model, state);
+    state.timers = PhaseTimers{};
+    rebuilds_before = state.rebuilds;
+    const auto start = std::chrono::steady_clock::now();
+    for (int s = 0; s < options.steps; ++s) step(model, state);
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  } catch (const StepFault& e) {
+    // A state that a runtime guard stops (a run folder's case on the edge):
+    // no figures, and no JSON, rather than figures of a broken run.
+    std::fprintf(stderr, "blendem: error: bench stopped by a runtime guard: %s\n", e.what());
+    return kExitFailure;
+  }
 
   const double n = static_cast<double>(state.particles.size());
   const double rate = n * options.steps / wall;

@@ -3,10 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <exception>
 
 #include "blendem/app/commands.hpp"
 #include "blendem/core/version.hpp"
 #include "blendem/geometry/ribbon_mixer.hpp"
+#include "blendem/io/case_error.hpp"
 
 int main(int argc, char** argv) {
   using namespace blendem;
@@ -161,13 +163,23 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "blendem: error: %s (see blendem --help)\n", e.what());
     return kExitBadInput;
   }
-  if (*run_cmd) return run_command(run);
-  if (*check_cmd) return check_command(check_file);
-  if (*bench_cmd) return bench_command(bench);
-  if (*mixer_cmd) return ribbon_mixer_command(mixer);
-  if (*sdf_cmd) return sdf_command(sdf);
-  if (*place_cmd) return place_command(place);
-  if (*report_cmd) return report_command(report);
-  if (*study_cmd) return study_command(study);
+  // The commands report their own failures; this is the last resort, so that
+  // nothing they missed ends in std::terminate and a core dump.
+  try {
+    if (*run_cmd) return run_command(run);
+    if (*check_cmd) return check_command(check_file);
+    if (*bench_cmd) return bench_command(bench);
+    if (*mixer_cmd) return ribbon_mixer_command(mixer);
+    if (*sdf_cmd) return sdf_command(sdf);
+    if (*place_cmd) return place_command(place);
+    if (*report_cmd) return report_command(report);
+    if (*study_cmd) return study_command(study);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "blendem: error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "blendem: error: %s\n", e.what());
+    return kExitFailure;
+  }
   return kExitBadInput;
 }
