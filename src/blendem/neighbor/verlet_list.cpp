@@ -4,11 +4,11 @@
 
 #include <algorithm>
 #include <atomic>
-#include <bit>
 #include <memory>
 #include <stdexcept>
 
 #include "blendem/core/reduce.hpp"
+#include "blendem/neighbor/phase_plan.hpp"
 
 namespace blendem {
 
@@ -293,86 +293,6 @@ void measure_touch_width(NeighborList& list) {
         most = std::max(most, t == 255 ? width : t);
       }
     list.touch_width[s] = most;
-  }
-}
-
-// Groups the step's blocks (kReduceBlock rows) into phases whose blocks add
-// into disjoint sets of particles: a block adds into its own rows and into
-// its partners' blocks (its targets). Greedy colouring in block order, so the
-// phases depend on the list alone. A block that finds none of 64 colours
-// free gets a phase of its own after them.
-void plan_phases(NeighborList& list) {
-  const std::size_t blocks = reduce_block_count(list.row_count());
-  constexpr std::size_t kBlockSlices = kReduceBlock / kSliceRows;
-  // Each block's targets, each once.
-  std::vector<std::vector<std::uint32_t>> targets(blocks);
-#pragma omp parallel
-  {
-    std::vector<std::uint32_t> seen(blocks, 0xFFFFFFFFu);
-#pragma omp for schedule(dynamic, 4)
-    for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks); ++b) {
-      std::vector<std::uint32_t>& t = targets[b];
-      t.clear();
-      const std::size_t s_end = std::min(list.slice_count(), (b + 1) * kBlockSlices);
-      for (std::size_t s = b * kBlockSlices; s < s_end; ++s)
-        for (std::uint32_t e = list.slice_start[s]; e < list.slice_start[s + 1]; ++e) {
-          const std::uint32_t target = static_cast<std::uint32_t>(list.neighbors[e] / kReduceBlock);
-          if (seen[target] == b) continue;
-          seen[target] = static_cast<std::uint32_t>(b);
-          t.push_back(target);
-        }
-    }
-  }
-  std::vector<std::uint64_t> used(blocks, 0);  // per target block: the colours adding into it
-  std::vector<int> colour(blocks);
-  int colours = 0;
-  for (std::size_t b = 0; b < blocks; ++b) {
-    std::uint64_t taken = used[b];
-    for (std::uint32_t t : targets[b]) taken |= used[t];
-    const int c = taken == ~std::uint64_t{0} ? 64 : std::countr_one(taken);
-    colour[b] = c;
-    if (c == 64) continue;
-    colours = std::max(colours, c + 1);
-    used[b] |= std::uint64_t{1} << c;
-    for (std::uint32_t t : targets[b]) used[t] |= std::uint64_t{1} << c;
-  }
-  list.phase_start.assign(1, 0);
-  list.phase_blocks.clear();
-  for (int c = 0; c < colours; ++c) {
-    for (std::size_t b = 0; b < blocks; ++b)
-      if (colour[b] == c) list.phase_blocks.push_back(static_cast<std::uint32_t>(b));
-    list.phase_start.push_back(static_cast<std::uint32_t>(list.phase_blocks.size()));
-  }
-  for (std::size_t b = 0; b < blocks; ++b)
-    if (colour[b] == 64) {
-      list.phase_blocks.push_back(static_cast<std::uint32_t>(b));
-      list.phase_start.push_back(static_cast<std::uint32_t>(list.phase_blocks.size()));
-    }
-  // The hand-over: in phase order, each block waits for the previous writer
-  // of each block it adds into. Every particle block then takes its writers
-  // in phase order, as the phases would give, without waiting for a whole
-  // phase to end.
-  // The first writer of a particle block zeroes its forces, so that no pass
-  // of its own is needed and the lines are written by the thread about to use them.
-  std::vector<std::uint32_t> last_writer(blocks, 0xFFFFFFFFu);
-  list.after_start.assign(1, 0);
-  list.after.clear();
-  list.firsts_start.assign(1, 0);
-  list.firsts.clear();
-  for (std::uint32_t b : list.phase_blocks) {
-    auto wait_for = [&](std::uint32_t t) {
-      const std::uint32_t w = last_writer[t];
-      if (w == 0xFFFFFFFFu)
-        list.firsts.push_back(t);
-      else if (std::find(list.after.begin() + list.after_start.back(), list.after.end(), w) == list.after.end())
-        list.after.push_back(w);
-      last_writer[t] = b;
-    };
-    wait_for(b);
-    for (std::uint32_t t : targets[b])
-      if (t != b) wait_for(t);
-    list.after_start.push_back(static_cast<std::uint32_t>(list.after.size()));
-    list.firsts_start.push_back(static_cast<std::uint32_t>(list.firsts.size()));
   }
 }
 

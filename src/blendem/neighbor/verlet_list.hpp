@@ -80,7 +80,7 @@ struct NeighborList {
   double skin = 0;                         // m
   std::size_t entries = 0;                 // listed pairs, each once (padding not counted)
   // The step's blocks (kReduceBlock rows each) in phases: the blocks of one
-  // phase add into disjoint particles (plan_phases in verlet_list.cpp).
+  // phase add into disjoint particles (plan_phases, phase_plan.hpp).
   std::vector<std::uint32_t> phase_start;   // phases + 1 offsets into phase_blocks
   std::vector<std::uint32_t> phase_blocks;  // block indices, phase by phase
   // For phase_blocks[k]: the blocks that must be done before it starts (the
