@@ -104,9 +104,21 @@ inline void prefetch(const void* address) {
 #endif
 }
 
-void prefetch_partners(const PairSliceIn& in, std::size_t s) {
+// The list's own lines for the loop below, this many slices further ahead:
+// the CPU's prefetchers did not have them in time, and the loop stalled on
+// them (perf). With these and the springs fetched, the pair phase took 7% less
+// on one and two threads; eight slices ahead gave the same (BENCHMARKS.md,
+// session 13).
+constexpr std::size_t kListAhead = 4;
+
+void prefetch_partners(const PairSliceIn& in, std::size_t s, std::size_t slices) {
   const ParticleView& p = in.particles;
   const std::uint32_t first = in.list.slice_start[s], end = in.list.slice_start[s + 1];
+  if (s + kListAhead < slices)
+    for (std::uint32_t e = in.list.slice_start[s + kListAhead]; e < in.list.slice_start[s + kListAhead + 1]; e += 16)
+      prefetch(in.list.neighbors + e);
+  // The slice's springs, which the kernel reads and writes.
+  for (std::size_t e = 3 * std::size_t{first}; e < 3 * std::size_t{end}; e += 8) prefetch<true>(in.list.springs + e);
   // Past the touch width only the positions are read, while the pairs stay apart.
   const std::uint32_t touching_end =
       in.list.touch_width ? std::min(end, first + in.list.touch_width[s] * kSliceRows) : end;
@@ -129,7 +141,7 @@ void pair_forces_of_block(const PairSliceIn& in, std::size_t slices, std::size_t
   const ParticleView& p = in.particles;
   constexpr std::size_t kBlockSlices = kReduceBlock / kSliceRows;
   for (std::size_t s = b * kBlockSlices; s < std::min(slices, (b + 1) * kBlockSlices); ++s) {
-    if (s + kPrefetchSlices < slices) prefetch_partners(in, s + kPrefetchSlices);
+    if (s + kPrefetchSlices < slices) prefetch_partners(in, s + kPrefetchSlices, slices);
     if (vectorised)
       evaluate_pair_slice(in, static_cast<std::uint32_t>(s), sums);
     else
