@@ -43,10 +43,11 @@ add_library(blendem_lib STATIC ${BLENDEM_LIB_SOURCES})
 # The slice kernel's lane loop is vectorised only if GCC may evaluate the
 # divisions and square roots of a not-taken select (no FP traps are enabled
 # anywhere: results are unchanged) and if PRE does not move loads into its
-# latch (GCC 12 then gives up on if-conversion).
+# latch (GCC 12 then gives up on if-conversion). Its zeroing loops stay loops
+# (vector stores), not memset calls expanded as `rep stos`.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(src/blendem/integrate/pair_slice.cpp PROPERTIES COMPILE_OPTIONS
-                              "-fno-trapping-math;-fno-tree-pre")
+                              "-fno-trapping-math;-fno-tree-pre;-fno-tree-loop-distribute-patterns")
 else()  # clang (the sanitizer builds): no PRE switch, and its own vectoriser
   set_source_files_properties(src/blendem/integrate/pair_slice.cpp PROPERTIES COMPILE_OPTIONS
                               "-fno-trapping-math")

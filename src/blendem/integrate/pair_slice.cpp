@@ -73,8 +73,8 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
   // stands for the slice's first row; all its slots are padding.
   alignas(64) std::int32_t own[L];
   alignas(64) double Ri_[L], xi_[L], yi_[L], zi_[L], vxi_[L], vyi_[L], vzi_[L], wxi_[L], wyi_[L], wzi_[L], mi_[L];
-  alignas(64) double fx[L] = {}, fy[L] = {}, fz[L] = {}, tx[L] = {}, ty[L] = {}, tz[L] = {}, deepest[L] = {};
-  alignas(64) std::uint32_t contacts[L] = {}, partner[L] = {};
+  alignas(64) double fx[L], fy[L], fz[L], tx[L], ty[L], tz[L], deepest[L];
+  alignas(64) std::uint32_t contacts[L], partner[L];
   // A column's reactions on the partners, scattered after its lanes are done.
   alignas(64) double rfx[L], rfy[L], rfz[L], rtx[L], rty[L], rtz[L];
   Vec3* __restrict force = p.force;
@@ -88,6 +88,14 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
     vxi_[l] = vel[3 * i], vyi_[l] = vel[3 * i + 1], vzi_[l] = vel[3 * i + 2];
     wxi_[l] = spin[3 * i], wyi_[l] = spin[3 * i + 1], wzi_[l] = spin[3 * i + 2];
     mi_[l] = inv_mass[i];
+  }
+  // Zeroed in vector stores: as initialisers or as a loop that GCC turns into
+  // memset, they became nine `rep stos` a slice, 3% of the pair phase
+  // (CMakeLists keeps the loop a loop).
+#pragma omp simd
+  for (std::uint32_t l = 0; l < L; ++l) {
+    fx[l] = fy[l] = fz[l] = tx[l] = ty[l] = tz[l] = deepest[l] = 0;
+    contacts[l] = partner[l] = 0;
   }
 
   const std::size_t base = in.list.slice_start[slice];
