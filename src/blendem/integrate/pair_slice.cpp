@@ -90,7 +90,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
     mi_[l] = inv_mass[i];
   }
   // Zeroed in vector stores: as initialisers or as a loop that GCC turns into
-  // memset, they became nine `rep stos` a slice, 3% of the pair phase
+  // memset, they became seven `rep stos` a slice, 3% of the pair phase
   // (CMakeLists keeps the loop a loop).
 #pragma omp simd
   for (std::uint32_t l = 0; l < L; ++l) {

@@ -25,6 +25,7 @@ struct BlockWrites {
 };
 
 BlockWrites block_writes(const NeighborList& list) {
+  constexpr std::size_t kBlockSlices = kReduceBlock / kSliceRows;
   BlockWrites g;
   const std::size_t n = list.row_count(), blocks = reduce_block_count(n);
   std::vector<std::vector<std::uint32_t>> writes(blocks);
@@ -38,16 +39,18 @@ BlockWrites block_writes(const NeighborList& list) {
       w.assign(1, static_cast<std::uint32_t>(b));
       seen[b] = static_cast<std::uint32_t>(b);
       const std::size_t first = b * kReduceBlock, end = std::min(n, first + kReduceBlock);
-      // Row by row, not slot by slot: the same whatever the slices' layout.
-      for (std::size_t i = first; i < end; ++i) {
-        g.cost[b] += list.row_length[i];
-        for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
-          const std::uint32_t t = static_cast<std::uint32_t>(list.neighbors[list.slot(i, k)] / kReduceBlock);
+      for (std::size_t i = first; i < end; ++i) g.cost[b] += list.row_length[i];
+      // The slots in storage order (padding lists the row itself: its own
+      // block), then sorted, so that the plan does not depend on the layout.
+      const std::size_t s_end = std::min(list.slice_count(), (b + 1) * kBlockSlices);
+      for (std::size_t s = b * kBlockSlices; s < s_end; ++s)
+        for (std::uint32_t e = list.slice_start[s]; e < list.slice_start[s + 1]; ++e) {
+          const std::uint32_t t = static_cast<std::uint32_t>(list.neighbors[e] / kReduceBlock);
           if (seen[t] == static_cast<std::uint32_t>(b)) continue;
           seen[t] = static_cast<std::uint32_t>(b);
           w.push_back(t);
         }
-      }
+      std::sort(w.begin() + 1, w.end());
     }
   }
   g.start.assign(1, 0);
@@ -159,7 +162,7 @@ void plan_phases(NeighborList& list, unsigned max_trials) {
   // ends soonest is kept. Trials cost about as much as the list's writes
   // each, so a large list, whose phases hold many blocks anyway, tries fewer.
   const std::size_t work = g.blocks.size() + blocks + 1;
-  const unsigned trials = static_cast<unsigned>(std::clamp<std::size_t>((std::size_t{1} << 22) / work, 2, kPlanTrials));
+  const unsigned trials = static_cast<unsigned>(std::clamp<std::size_t>((std::size_t{1} << 21) / work, 2, kPlanTrials));
   std::vector<std::uint32_t> by_index(blocks), by_degree;
   for (std::size_t b = 0; b < blocks; ++b) by_index[b] = static_cast<std::uint32_t>(b);
   const std::vector<std::uint32_t> degree = conflict_degree(g);

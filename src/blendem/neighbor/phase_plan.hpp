@@ -13,7 +13,7 @@ namespace blendem {
 // come in the same order on any thread count.
 // At most max_trials colourings are tried (1: block order alone, the plan
 // before session 13).
-inline constexpr unsigned kPlanTrials = 64;
+inline constexpr unsigned kPlanTrials = 32;
 void plan_phases(NeighborList& list, unsigned max_trials = kPlanTrials);
 
 // How long `workers` threads would take over the blocks in phase order, each
