@@ -15,7 +15,8 @@ constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 constexpr int kColours = 64;  // a block that finds none free gets a phase of its own after them
 
 // What the plan needs of the list: per block, the particle blocks it adds
-// into (its own first, then its partners' blocks, each once) and its cost.
+// into (its own first, then its partners' blocks ascending, each once) and
+// its cost.
 struct BlockWrites {
   std::vector<std::uint32_t> start;   // blocks + 1 offsets into `blocks`
   std::vector<std::uint32_t> blocks;  // the particle blocks each block adds into
