@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstring>
+#include <string>
 
 #include "blendem/fill/lattice.hpp"
 #include "support/scenario.hpp"
@@ -13,7 +15,9 @@
 namespace blendem {
 namespace {
 
-ParticleStore run(int threads) {
+// chunk 0: step() by step(); otherwise advance() in calls of `chunk` steps
+// (and what is left at the end).
+ParticleStore run(int threads, unsigned chunk = 0, StepDiagnostics* diagnostics = nullptr) {
   omp_set_num_threads(threads);
   Material mat = test::table1_material();
   const Vec3 lo{0, 0, 0}, hi{0.02, 0.04, 0.02};
@@ -27,8 +31,14 @@ ParticleStore run(int threads) {
   LatticeSpec lattice{{0.001, 0.008, 0.001}, {0.019, 0.039, 0.019}, 1.7e-3, 0.1e-3, 5000, 9};
   add_particles(state.particles, model.materials, 0, lattice_positions(lattice));
   initialize(model, state);
-  for (int s = 0; s < 3000; ++s) step(model, state);
+  constexpr unsigned kSteps = 3000;
+  if (chunk == 0)
+    for (unsigned s = 0; s < kSteps; ++s) step(model, state);
+  else
+    for (unsigned s = 0; s < kSteps; s += chunk) advance(model, state, std::min(chunk, kSteps - s));
+  EXPECT_EQ(state.step, kSteps);
   EXPECT_GT(state.rebuilds, 3u);
+  if (diagnostics) *diagnostics = state.diagnostics;
   return state.particles;
 }
 
@@ -48,6 +58,52 @@ TEST(Determinism, SameCaseTwiceAndOnOneAndTwoThreadsIsBitwiseIdentical) {
   omp_set_num_threads(saved);
   EXPECT_TRUE(bitwise_equal(two, two_again));
   EXPECT_TRUE(bitwise_equal(one, two));
+}
+
+TEST(Determinism, AdvanceInCallsOfManyStepsIsBitwiseStepByStep) {
+  // Between the steps of one call both half kicks and the drift are one pass
+  // (step.cpp); chunks of 7 leave a rest at the end, chunks of 1 are step().
+  const int saved = omp_get_max_threads();
+  StepDiagnostics by_step, by_7, by_500;
+  const ParticleStore one = run(2, 0, &by_step);
+  const ParticleStore seven = run(2, 7, &by_7);
+  const ParticleStore five_hundred = run(1, 500, &by_500);
+  omp_set_num_threads(saved);
+  EXPECT_TRUE(bitwise_equal(one, seven));
+  EXPECT_TRUE(bitwise_equal(one, five_hundred));
+  for (const StepDiagnostics* d : {&by_7, &by_500}) {
+    EXPECT_EQ(d->contacts, by_step.contacts);
+    EXPECT_EQ(d->max_speed, by_step.max_speed);
+    EXPECT_EQ(d->max_overlap_fraction, by_step.max_overlap_fraction);
+  }
+}
+
+// A bed dropped onto the floor with a speed limit it soon exceeds: advance()
+// stops at the same step with the same message as step() by step().
+std::string fault_of(unsigned chunk) {
+  Material mat = test::table1_material();
+  const Vec3 lo{0, 0, 0}, hi{0.02, 0.04, 0.02};
+  Model model = test::model_with(mat, lo, hi);
+  test::add_box(model, lo, hi, 0.9, 0.3);
+  model.guards.max_speed = 0.3;  // m/s: a fall of 4.6 mm
+  model.build_contact_laws();
+  State state;
+  LatticeSpec lattice{{0.001, 0.008, 0.001}, {0.019, 0.039, 0.019}, 1.7e-3, 0.1e-3, 2000, 9};
+  add_particles(state.particles, model.materials, 0, lattice_positions(lattice));
+  initialize(model, state);
+  try {
+    for (unsigned s = 0; s < 20000; s += chunk ? chunk : 1) chunk ? advance(model, state, chunk) : step(model, state);
+  } catch (const StepFault& e) {
+    return e.what();
+  }
+  return "no fault";
+}
+
+TEST(Determinism, AGuardTrippedInsideAdvanceNamesTheSameParticleAtTheSameStep) {
+  const std::string by_step = fault_of(0);
+  ASSERT_NE(by_step.find("guards.max_speed"), std::string::npos) << by_step;
+  EXPECT_EQ(fault_of(1000), by_step);
+  EXPECT_EQ(fault_of(3), by_step);
 }
 
 }  // namespace

@@ -88,7 +88,7 @@ int bench_command(const BenchOptions& options) {
   double wall = 0;
   try {
     if (options.from_run.empty()) initialize(model, state);
-    for (int s = 0; s < 10; ++s) step(model, state);  // warm the caches and the list
+    advance(model, state, 10);  // warm the caches and the list
     // A rebuild with the springs live, so that the spring carry holds its
     // working size when the bytes are counted: a bed at rest may not rebuild in
     // the timed steps.
@@ -96,7 +96,7 @@ int bench_command(const BenchOptions& options) {
     state.timers = PhaseTimers{};
     rebuilds_before = state.rebuilds;
     const auto start = std::chrono::steady_clock::now();
-    for (int s = 0; s < options.steps; ++s) step(model, state);
+    advance(model, state, static_cast<std::uint64_t>(options.steps));
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   } catch (const StepFault& e) {
     // A state that a runtime guard stops (a run folder's case on the edge):

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +30,11 @@ namespace blendem {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// The most steps the run takes in one call of advance() (a second or two of
+// the paper's mixer on two cores): the loop looks for signals and the
+// checkpoint interval between calls.
+constexpr std::uint64_t kRunChunk = 32;
 
 std::string snapshot_name(std::uint64_t step) {
   char buf[64];
@@ -152,7 +158,19 @@ int run_loop(RunSetup& s, const RunOptions& options) {
         code = kExitInterrupted;
         break;
       }
-      step(model, state);
+      // Up to the next step whose state is read (series, analysis, snapshot,
+      // the end, --stop-at-step) in one call: advance() fuses the passes
+      // between its steps. At most kRunChunk steps, so that a signal and the
+      // checkpoint interval are seen soon.
+      std::uint64_t next = std::min(total_steps, state.step + kRunChunk);
+      auto before_next = [&](std::uint64_t every) {
+        if (every) next = std::min(next, (state.step / every + 1) * every);
+      };
+      before_next(series_every);
+      before_next(snapshot_every);
+      if (mixing) before_next(analysis_every);
+      if (options.stop_at_step > 0) next = std::min(next, std::max(options.stop_at_step, state.step + 1));
+      advance(model, state, next - state.step);
       if (state.step % series_every == 0 || state.step == total_steps) {
         if (state.diagnostics.lost_wall_histories > 0 && !warned_lost_histories) {
           spdlog::warn("a bead touched more than {} wall shapes at once at t = {:.6g} s; the extra contacts run "

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "blendem/core/reduce.hpp"
@@ -437,6 +438,54 @@ void kick_and_scan(const Model& model, State& state) {
   }
 }
 
+// The closing half kick of one step and the opening half kick and drift of
+// the next, block by block, so that each block's numbers pass through memory
+// once for both (as two passes they moved twice: at 10⁶ beads the two passes
+// ran at the machine's memory bandwidth). The same operations in the same
+// order as kick_and_scan then kick_and_drift: the same bits. A block whose
+// kick finds a NaN or a speed over the guard's limit is left at the end of
+// its step, so that the guard's message describes that particle as step()
+// would; the function then returns false and the caller checks the guards.
+bool kick_scan_and_drift(const Model& model, State& state, double& moved) {
+  ParticleStore& p = state.particles;
+  const double half = 0.5 * model.time_step;
+  const double dt = model.time_step;
+  const Vec3 g = model.gravity;
+  const std::size_t n = p.size();
+  const std::vector<Vec3>& built = state.neighbors.built_at;
+  const bool listed = built.size() == n;
+  const double limit = model.guards.max_speed;
+  double worst2 = 0;
+  int trouble = 0;
+#pragma omp parallel for schedule(static) reduction(max : worst2) reduction(| : trouble)
+  for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
+    BlockDiagnostics& diag = state.block_diagnostics[b];
+    diag.max_speed2 = 0;
+    diag.found_nan = false;
+    const std::size_t first = b * kReduceBlock, end = std::min(n, first + kReduceBlock);
+    for (std::size_t i = first; i < end; ++i) {
+      const Vec3 v = p.velocity[i] + half * (p.inv_mass[i] * p.force[i] + g);
+      const Vec3 w = p.angular_velocity[i] + (half * p.inv_inertia[i]) * p.torque[i];
+      p.velocity[i] = v;
+      p.angular_velocity[i] = w;
+      note_motion(diag, static_cast<std::uint32_t>(i), p.position[i], v, w);
+    }
+    // check_guards' tests of this block's part (the square root is monotonic).
+    if (diag.found_nan || std::sqrt(diag.max_speed2) > limit) {
+      trouble = 1;
+      continue;
+    }
+    for (std::size_t i = first; i < end; ++i) {
+      p.velocity[i] += half * (p.inv_mass[i] * p.force[i] + g);
+      p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
+      p.position[i] += dt * p.velocity[i];
+      if (listed) worst2 = std::max(worst2, norm2(p.position[i] - built[i]));
+    }
+  }
+  moved = listed ? std::sqrt(worst2) : INFINITY;
+  return trouble == 0;
+}
+
 // Finds NaN and the fastest particle, block by block.
 void scan_velocities(State& state) {
   const ParticleStore& p = state.particles;
@@ -524,6 +573,14 @@ void check_guards(const Model& model, const State& state) {
   }
 }
 
+// Whether check_guards' overlap test would trip on the forces just evaluated
+// (gather_diagnostics' maximum over the blocks, taken alone).
+bool overlap_guard_trips(const Model& model, const State& state) {
+  double deepest = 0;
+  for (const BlockDiagnostics& b : state.block_diagnostics) deepest = std::max(deepest, b.max_overlap_fraction);
+  return deepest > model.guards.max_overlap_fraction;
+}
+
 }  // namespace
 
 void compute_forces(const Model& model, State& state) {
@@ -600,28 +657,51 @@ void initialize(const Model& model, State& state) {
   state.initialized = true;
 }
 
-void step(const Model& model, State& state) {
+void advance(const Model& model, State& state, std::uint64_t steps) {
+  if (steps == 0) return;
   if (!state.initialized) initialize(model, state);
   double moved;
   {
     PhaseTimer t{state.timers, kPhaseIntegrate};
     moved = kick_and_drift(model, state);
   }
-  ++state.step;
-  state.time = static_cast<double>(state.step) * model.time_step;
-  update_poses(model, state);
-  keep_neighbors(model, state, moved, true);
-  compute_forces(model, state);
-  {
-    PhaseTimer t{state.timers, kPhaseIntegrate};
-    kick_and_scan(model, state);
-  }
-  {
-    PhaseTimer t{state.timers, kPhaseChecks};
-    gather_diagnostics(model, state);
-    check_guards(model, state);
+  for (std::uint64_t s = 1;; ++s) {
+    ++state.step;
+    state.time = static_cast<double>(state.step) * model.time_step;
+    update_poses(model, state);
+    keep_neighbors(model, state, moved, true);
+    compute_forces(model, state);
+    // Between two steps of the call: both half kicks and the drift in one
+    // pass. The guards then need no check unless the pass found trouble (the
+    // overlap guard, which the forces settle, is checked first); the
+    // diagnostics are gathered at the call's last step, for whoever reads them.
+    if (s < steps && !overlap_guard_trips(model, state)) {
+      bool clean;
+      {
+        PhaseTimer t{state.timers, kPhaseIntegrate};
+        clean = kick_scan_and_drift(model, state, moved);
+      }
+      if (clean) continue;
+      PhaseTimer t{state.timers, kPhaseChecks};
+      gather_diagnostics(model, state);
+      check_guards(model, state);
+      throw std::logic_error("kick_scan_and_drift found trouble that the guards do not");
+    }
+    {
+      PhaseTimer t{state.timers, kPhaseIntegrate};
+      kick_and_scan(model, state);
+    }
+    {
+      PhaseTimer t{state.timers, kPhaseChecks};
+      gather_diagnostics(model, state);
+      check_guards(model, state);
+    }
+    if (s < steps) throw std::logic_error("overlap_guard_trips and check_guards disagree");
+    return;
   }
 }
+
+void step(const Model& model, State& state) { advance(model, state, 1); }
 
 double kinetic_energy(const State& state) {
   const ParticleStore& p = state.particles;

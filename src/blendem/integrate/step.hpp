@@ -1,5 +1,6 @@
 #pragma once
 // One time step, and the set-up before the first one.
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -26,6 +27,15 @@ void resume(const Model& model, State& state);
 // Advances the state by model.time_step with velocity Verlet:
 // half kick, drift, (rebuild), forces, half kick, checks.
 void step(const Model& model, State& state);
+
+// `steps` steps, bitwise the same as as many calls of step(), with the
+// closing half kick of each and the opening half kick and drift of the next
+// in one pass over the particles (one pass of memory fewer a step). Between
+// its first and last step nothing may read the state: the diagnostics and
+// body loads are those of the last step. When a guard trips, the particle its
+// message names is at the failing step, as with step(), but other particles
+// may have taken the next step's drift.
+void advance(const Model& model, State& state, std::uint64_t steps);
 
 // Rebuilds the neighbor list now, carrying its springs over, with what depends
 // on it (the walls' cull budgets). `bench` uses it so that the spring carry has
