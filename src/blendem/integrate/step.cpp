@@ -33,30 +33,44 @@ ParticleView view_of(ParticleStore& p) {
 
 std::ptrdiff_t blocks_of(std::size_t n) { return static_cast<std::ptrdiff_t>(reduce_block_count(n)); }
 
-// The opening half kick and the drift: v += (dt/2)·a, ω += (dt/2)·α, x += dt·v.
-// Returns the largest displacement since the list was built (INFINITY when
-// there is no list for these particles), measured while the positions are at
-// hand rather than in a pass of its own.
+// What the kicks and the drift of one block read besides the particles.
+struct KickTerms {
+  double half, dt;
+  Vec3 g;
+  const Vec3* built;  // the positions at the list's build; null when there is no list for these particles
+};
+
+KickTerms kick_terms(const Model& model, const State& state) {
+  const bool listed = state.neighbors.built_at.size() == state.particles.size();
+  return {0.5 * model.time_step, model.time_step, model.gravity, listed ? state.neighbors.built_at.data() : nullptr};
+}
+
+// The opening half kick and the drift of particles [first, end): v += (dt/2)·a,
+// ω += (dt/2)·α, x += dt·v. Returns the largest squared displacement since
+// the list was built, measured while the positions are at hand.
+double kick_and_drift_block(ParticleStore& p, const KickTerms& k, std::size_t first, std::size_t end) {
+  double worst2 = 0;
+  for (std::size_t i = first; i < end; ++i) {
+    p.velocity[i] += k.half * (p.inv_mass[i] * p.force[i] + k.g);
+    p.angular_velocity[i] += (k.half * p.inv_inertia[i]) * p.torque[i];
+    p.position[i] += k.dt * p.velocity[i];
+    if (k.built) worst2 = std::max(worst2, norm2(p.position[i] - k.built[i]));
+  }
+  return worst2;
+}
+
+// The opening half kick and the drift of all particles. Returns the largest
+// displacement since the list was built (INFINITY when there is no list for
+// these particles).
 double kick_and_drift(const Model& model, State& state) {
   ParticleStore& p = state.particles;
-  const double half = 0.5 * model.time_step;
-  const double dt = model.time_step;
-  const Vec3 g = model.gravity;
+  const KickTerms k = kick_terms(model, state);
   const std::size_t n = p.size();
-  const std::vector<Vec3>& built = state.neighbors.built_at;
-  const bool listed = built.size() == n;
   double worst2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : worst2)
-  for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
-    const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
-    for (std::size_t i = b * kReduceBlock; i < end; ++i) {
-      p.velocity[i] += half * (p.inv_mass[i] * p.force[i] + g);
-      p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
-      p.position[i] += dt * p.velocity[i];
-      if (listed) worst2 = std::max(worst2, norm2(p.position[i] - built[i]));
-    }
-  }
-  return listed ? std::sqrt(worst2) : INFINITY;
+  for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b)
+    worst2 = std::max(worst2, kick_and_drift_block(p, k, b * kReduceBlock, std::min(n, (b + 1) * kReduceBlock)));
+  return k.built ? std::sqrt(worst2) : INFINITY;
 }
 
 void update_poses(const Model& model, State& state) {
@@ -415,74 +429,55 @@ void note_motion(BlockDiagnostics& diag, std::uint32_t i, Vec3 x, Vec3 v, Vec3 w
   }
 }
 
-// The closing half kick with the scan for NaN and the fastest particle in the
-// same pass over the particles, block by block.
-void kick_and_scan(const Model& model, State& state) {
-  ParticleStore& p = state.particles;
-  const double half = 0.5 * model.time_step;
-  const Vec3 g = model.gravity;
-  const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
-    BlockDiagnostics& diag = state.block_diagnostics[b];
-    diag.max_speed2 = 0;
-    diag.found_nan = false;
-    const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
-    for (std::size_t i = b * kReduceBlock; i < end; ++i) {
-      const Vec3 v = p.velocity[i] + half * (p.inv_mass[i] * p.force[i] + g);
-      const Vec3 w = p.angular_velocity[i] + (half * p.inv_inertia[i]) * p.torque[i];
-      p.velocity[i] = v;
-      p.angular_velocity[i] = w;
-      note_motion(diag, static_cast<std::uint32_t>(i), p.position[i], v, w);
-    }
+// The closing half kick of block b with the scan for NaN and the fastest
+// particle in the same pass.
+void kick_and_scan_block(ParticleStore& p, const KickTerms& k, std::size_t b, BlockDiagnostics& diag) {
+  diag.max_speed2 = 0;
+  diag.found_nan = false;
+  const std::size_t end = std::min(p.size(), (b + 1) * kReduceBlock);
+  for (std::size_t i = b * kReduceBlock; i < end; ++i) {
+    const Vec3 v = p.velocity[i] + k.half * (p.inv_mass[i] * p.force[i] + k.g);
+    const Vec3 w = p.angular_velocity[i] + (k.half * p.inv_inertia[i]) * p.torque[i];
+    p.velocity[i] = v;
+    p.angular_velocity[i] = w;
+    note_motion(diag, static_cast<std::uint32_t>(i), p.position[i], v, w);
   }
+}
+
+void kick_and_scan(const Model& model, State& state) {
+  const KickTerms k = kick_terms(model, state);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t b = 0; b < blocks_of(state.particles.size()); ++b)
+    kick_and_scan_block(state.particles, k, b, state.block_diagnostics[b]);
 }
 
 // The closing half kick of one step and the opening half kick and drift of
 // the next, block by block, so that each block's numbers pass through memory
 // once for both (as two passes they moved twice: at 10⁶ beads the two passes
-// ran at the machine's memory bandwidth). The same operations in the same
-// order as kick_and_scan then kick_and_drift: the same bits. A block whose
-// kick finds a NaN or a speed over the guard's limit is left at the end of
-// its step, so that the guard's message describes that particle as step()
-// would; the function then returns false and the caller checks the guards.
+// ran at the machine's memory bandwidth). The same block kernels as
+// kick_and_scan then kick_and_drift: the same bits. A block whose kick finds
+// a NaN or a speed over the guard's limit is left at the end of its step, so
+// that the guard's message describes that particle as step() would; the
+// function then returns false and the caller checks the guards.
 bool kick_scan_and_drift(const Model& model, State& state, double& moved) {
   ParticleStore& p = state.particles;
-  const double half = 0.5 * model.time_step;
-  const double dt = model.time_step;
-  const Vec3 g = model.gravity;
+  const KickTerms k = kick_terms(model, state);
   const std::size_t n = p.size();
-  const std::vector<Vec3>& built = state.neighbors.built_at;
-  const bool listed = built.size() == n;
   const double limit = model.guards.max_speed;
   double worst2 = 0;
   int trouble = 0;
 #pragma omp parallel for schedule(static) reduction(max : worst2) reduction(| : trouble)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     BlockDiagnostics& diag = state.block_diagnostics[b];
-    diag.max_speed2 = 0;
-    diag.found_nan = false;
-    const std::size_t first = b * kReduceBlock, end = std::min(n, first + kReduceBlock);
-    for (std::size_t i = first; i < end; ++i) {
-      const Vec3 v = p.velocity[i] + half * (p.inv_mass[i] * p.force[i] + g);
-      const Vec3 w = p.angular_velocity[i] + (half * p.inv_inertia[i]) * p.torque[i];
-      p.velocity[i] = v;
-      p.angular_velocity[i] = w;
-      note_motion(diag, static_cast<std::uint32_t>(i), p.position[i], v, w);
-    }
+    kick_and_scan_block(p, k, b, diag);
     // check_guards' tests of this block's part (the square root is monotonic).
     if (diag.found_nan || std::sqrt(diag.max_speed2) > limit) {
       trouble = 1;
       continue;
     }
-    for (std::size_t i = first; i < end; ++i) {
-      p.velocity[i] += half * (p.inv_mass[i] * p.force[i] + g);
-      p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
-      p.position[i] += dt * p.velocity[i];
-      if (listed) worst2 = std::max(worst2, norm2(p.position[i] - built[i]));
-    }
+    worst2 = std::max(worst2, kick_and_drift_block(p, k, b * kReduceBlock, std::min(n, (b + 1) * kReduceBlock)));
   }
-  moved = listed ? std::sqrt(worst2) : INFINITY;
+  moved = k.built ? std::sqrt(worst2) : INFINITY;
   return trouble == 0;
 }
 
