@@ -45,12 +45,13 @@ KickTerms kick_terms(const Model& model, const State& state) {
   return {0.5 * model.time_step, model.time_step, model.gravity, listed ? state.neighbors.built_at.data() : nullptr};
 }
 
-// The opening half kick and the drift of particles [first, end): v += (dt/2)·a,
+// The opening half kick and the drift of block b: v += (dt/2)·a,
 // ω += (dt/2)·α, x += dt·v. Returns the largest squared displacement since
 // the list was built, measured while the positions are at hand.
-double kick_and_drift_block(ParticleStore& p, const KickTerms& k, std::size_t first, std::size_t end) {
+double kick_and_drift_block(ParticleStore& p, const KickTerms& k, std::size_t b) {
   double worst2 = 0;
-  for (std::size_t i = first; i < end; ++i) {
+  const std::size_t end = std::min(p.size(), (b + 1) * kReduceBlock);
+  for (std::size_t i = b * kReduceBlock; i < end; ++i) {
     p.velocity[i] += k.half * (p.inv_mass[i] * p.force[i] + k.g);
     p.angular_velocity[i] += (k.half * p.inv_inertia[i]) * p.torque[i];
     p.position[i] += k.dt * p.velocity[i];
@@ -69,7 +70,7 @@ double kick_and_drift(const Model& model, State& state) {
   double worst2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : worst2)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b)
-    worst2 = std::max(worst2, kick_and_drift_block(p, k, b * kReduceBlock, std::min(n, (b + 1) * kReduceBlock)));
+    worst2 = std::max(worst2, kick_and_drift_block(p, k, b));
   return k.built ? std::sqrt(worst2) : INFINITY;
 }
 
@@ -475,7 +476,7 @@ bool kick_scan_and_drift(const Model& model, State& state, double& moved) {
       trouble = 1;
       continue;
     }
-    worst2 = std::max(worst2, kick_and_drift_block(p, k, b * kReduceBlock, std::min(n, (b + 1) * kReduceBlock)));
+    worst2 = std::max(worst2, kick_and_drift_block(p, k, b));
   }
   moved = k.built ? std::sqrt(worst2) : INFINITY;
   return trouble == 0;
