@@ -114,9 +114,11 @@ TEST_F(Restart, KilledAtFiveRandomMomentsAndResumedIsBitwiseIdentical) {
   const fs::path out = dir / "killed";
   const fs::path checkpoint = out / "checkpoint.bin";
   // Each attempt is killed at a random moment after it wrote its first
-  // checkpoint, before its second would be due (the run writes six, one every
-  // sixth of it; the kill comes within 12% of the run): every attempt moves one
-  // checkpoint on, so five kills come before the end however fast the machine.
+  // checkpoint (one every 10 ms of wall time), within 12% of the straight
+  // run's time after it: every attempt moves one checkpoint on or more. When
+  // the attempts run faster than the straight run did (a busy machine while
+  // it ran), the run may end before the fifth kill: then it starts over with
+  // the kills twice as soon.
   std::mt19937 rng(2026);
   std::uniform_real_distribution<double> share(0.0, 0.12);
   auto written_at = [&] {
@@ -125,27 +127,33 @@ TEST_F(Restart, KilledAtFiveRandomMomentsAndResumedIsBitwiseIdentical) {
     return ec ? fs::file_time_type::min() : t;
   };
   int kills = 0;
-  for (int attempt = 0; attempt < 40 && kills < 5; ++attempt) {
-    const auto before = written_at();
-    const pid_t pid = fs::exists(checkpoint)
-                          ? spawn({"run", "-q", "--resume", out.string()})
-                          : spawn({"run", "-q", "--force", "--out", out.string(), case_file.string()});
-    ASSERT_GE(pid, 0);
-    int status = 0;
-    bool exited = false;
-    while (written_at() == before && !(exited = ::waitpid(pid, &status, WNOHANG) == pid))
-      std::this_thread::sleep_for(std::chrono::microseconds(500));
-    if (!exited) {
-      std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int>(1000 * share(rng) * straight_ms)));
-      exited = ::waitpid(pid, &status, WNOHANG) == pid;
+  for (int round = 0; round < 4 && kills < 5; ++round) {
+    fs::remove_all(out);
+    kills = 0;
+    const double soon = 1.0 / (1 << round);
+    for (int attempt = 0; attempt < 40 && kills < 5; ++attempt) {
+      const auto before = written_at();
+      const pid_t pid = fs::exists(checkpoint)
+                            ? spawn({"run", "-q", "--resume", out.string()})
+                            : spawn({"run", "-q", "--force", "--out", out.string(), case_file.string()});
+      ASSERT_GE(pid, 0);
+      int status = 0;
+      bool exited = false;
+      while (written_at() == before && !(exited = ::waitpid(pid, &status, WNOHANG) == pid))
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+      if (!exited) {
+        std::this_thread::sleep_for(
+            std::chrono::microseconds(static_cast<int>(1000 * soon * share(rng) * straight_ms)));
+        exited = ::waitpid(pid, &status, WNOHANG) == pid;
+      }
+      if (exited) {
+        ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "run failed on its own";
+        break;  // it finished before we could kill it
+      }
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      ++kills;
     }
-    if (exited) {
-      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "run failed on its own";
-      break;  // it finished before we could kill it
-    }
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, &status, 0);
-    ++kills;
   }
   EXPECT_EQ(kills, 5) << "the run was too quick to be killed five times";
   ASSERT_EQ(run("run -q --resume " + out.string()), 0);

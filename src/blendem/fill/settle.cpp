@@ -1,5 +1,6 @@
 #include "blendem/fill/settle.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "blendem/integrate/step.hpp"
@@ -18,8 +19,10 @@ SettleReport settle_bed(const Model& model, State& state, const FillSettings& se
   SettleReport r;
   int quiet_checks = 0;  // at rest at two checks in a row, not at one lull
   while (r.steps < max_steps) {
-    step(still, state);
-    ++r.steps;
+    // Up to the next check in one call (nothing reads the state between).
+    const std::uint64_t ahead = std::min(check_every - r.steps % check_every, max_steps - r.steps);
+    advance(still, state, ahead);
+    r.steps += ahead;
     if (r.steps % check_every != 0) continue;
     r.time = state.time;
     r.rest_speed = std::sqrt(2 * kinetic_energy(state) / total_mass);

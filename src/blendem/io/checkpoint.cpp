@@ -276,7 +276,10 @@ void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& st
       if (partner[k] > i) half_partner.push_back(partner[k]), half_springs.push_back(springs[k]);
     half_offsets[i + 1] = static_cast<std::uint32_t>(half_partner.size());
   }
-  set_rows(half_offsets, half_partner, half_springs, list);
+  // The rows' touching pairs at the build decide their lanes, and so the
+  // order of the sums: found again, the lanes are those of the build.
+  set_rows(half_offsets, half_partner, half_springs, list,
+           touching_at_build(half_offsets, half_partner, list.built_at, p.radius));
   state = std::move(s);
 }
 

@@ -307,11 +307,33 @@ Vec3 mirrored(Vec3 s) {
 
 }  // namespace
 
+std::vector<std::uint8_t> touching_at_build(std::span<const std::uint32_t> offsets,
+                                            std::span<const std::uint32_t> partner, std::span<const Vec3> built_at,
+                                            std::span<const double> radius) {
+  const std::size_t n = offsets.empty() ? 0 : offsets.size() - 1;
+  std::vector<std::uint8_t> touching(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t count = 0;
+    for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+      const std::uint32_t j = partner[k];
+      // mark_neighbors' test, operation for operation.
+      const double dx = built_at[i].x - built_at[j].x, dy = built_at[i].y - built_at[j].y,
+                   dz = built_at[i].z - built_at[j].z;
+      const double contact = radius[i] + radius[j];
+      count += dx * dx + dy * dy + dz * dz < contact * contact;
+    }
+    touching[i] = static_cast<std::uint8_t>(std::min<std::uint32_t>(count, 255));
+  }
+  return touching;
+}
+
 void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint32_t> partner,
-              std::span<const Vec3> spring, NeighborList& list) {
+              std::span<const Vec3> spring, NeighborList& list, std::span<const std::uint8_t> touching) {
   const std::size_t n = offsets.empty() ? 0 : offsets.size() - 1;
   list.row_length.resize(n);
-  list.row_touching.clear();  // unknown: the lanes are dealt by length alone
+  // Unknown: the lanes are dealt by length alone, and the kernel takes every column.
+  list.row_touching.assign(touching.begin(), touching.end());
+  if (list.row_touching.size() != n) list.row_touching.clear();
   for (std::size_t i = 0; i < n; ++i) list.row_length[i] = offsets[i + 1] - offsets[i];
   lay_out_slices(list);
   zero_springs(list);
@@ -323,7 +345,10 @@ void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint3
     }
   }
   pad_tail(list);
-  list.touch_width.clear();  // unknown: the kernel takes every column
+  if (list.row_touching.empty())
+    list.touch_width.clear();
+  else
+    measure_touch_width(list);
   plan_phases(list);
 }
 

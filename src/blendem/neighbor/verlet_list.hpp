@@ -116,8 +116,18 @@ struct NeighborList {
 // Lays out rows given as compressed rows (offsets[i] .. offsets[i + 1] of
 // `partner` and `spring`) as `list`'s slices; built_at and skin are left alone.
 // For tests and for reading a checkpoint, which keeps the compressed form.
+// With each row's touching pairs at the build (`touching`, one per row), the
+// rows take the lanes and the slices the touch widths that the build gave
+// them, and so every sum its order: what a resumed run needs to stay bitwise
+// on the uninterrupted one. Without, the lanes are dealt by length alone.
 void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint32_t> partner,
-              std::span<const Vec3> spring, NeighborList& list);
+              std::span<const Vec3> spring, NeighborList& list, std::span<const std::uint8_t> touching = {});
+
+// Each row's touching pairs at its build, found again from the positions the
+// list was built at by the build's own test (255: that many or more).
+std::vector<std::uint8_t> touching_at_build(std::span<const std::uint32_t> offsets,
+                                            std::span<const std::uint32_t> partner, std::span<const Vec3> built_at,
+                                            std::span<const double> radius);
 
 // The live springs of a list (those not zero), row by row, taken out before the
 // list is rebuilt in place: only they need carrying over, and only from one

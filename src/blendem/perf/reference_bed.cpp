@@ -81,7 +81,7 @@ ReferenceBed reference_bed(std::size_t particles, const std::string& cache_dir, 
   const double n = static_cast<double>(bed.state.particles.size());
   const double rest_energy = 0.5 * bed.model.materials.materials[0].mass() * 0.005 * 0.005 * n;
   while (bed.state.time < 0.06 || (bed.state.time < 0.15 && kinetic_energy(bed.state) > rest_energy))
-    for (int s = 0; s < 100; ++s) step(settling, bed.state);
+    advance(settling, bed.state, 100);
   log("settled after " + std::to_string(bed.state.time) + " s, max speed " +
       std::to_string(bed.state.diagnostics.max_speed) + " m/s");
   keep_settled(cache_dir, cache, bed.state);

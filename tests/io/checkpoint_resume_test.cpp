@@ -1,0 +1,82 @@
+// A checkpoint read back gives the neighbor list the layout its build gave it
+// (each row in the same lane, each slice the same touch width), so that the
+// resumed steps sum every particle's contacts in the same order and end
+// bitwise where the uninterrupted steps end, wherever the list is in its life.
+#include <gtest/gtest.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "blendem/fill/lattice.hpp"
+#include "blendem/io/checkpoint.hpp"
+#include "support/scenario.hpp"
+
+namespace blendem {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A bed in a box under a turning paddle (the walls culled by their budgets):
+// contacts between beads and with the box, and rebuilds.
+Model stirred_box() {
+  Material mat = test::table1_material();
+  const Vec3 lo{0, 0, 0}, hi{0.02, 0.04, 0.02};
+  Model model = test::model_with(mat, lo, hi);
+  test::add_box(model, lo, hi, 0.9, 0.3);
+  const unsigned paddle =
+      add_body(model, "paddle", {capsule({0.01, 0.034, 0.002}, {0.01, 0.034, 0.018}, 0.002)}, lo, hi);
+  model.bodies[paddle].motion = {true, {0.01, 0.034, 0.01}, {0, 0, 1}, 20.0, 0.01, 0};
+  model.build_contact_laws();
+  return model;
+}
+
+bool same_bits(const ParticleStore& a, const ParticleStore& b) {
+  auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
+  };
+  return same(a.id, b.id) && same(a.position, b.position) && same(a.velocity, b.velocity) &&
+         same(a.angular_velocity, b.angular_velocity) && same(a.force, b.force) && same(a.torque, b.torque);
+}
+
+TEST(CheckpointResume, TheListIsLaidOutAsItsBuildLaidItAndTheStepsThatFollowAreBitwiseTheSame) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(2);
+  const Model model = stirred_box();
+  State state;
+  // Packed a little closer than a diameter, so that most neighbors touch at once.
+  LatticeSpec lattice{{0.0008, 0.0008, 0.0008}, {0.0192, 0.039, 0.0192}, 1.52e-3, 0.05e-3, 3000, 9};
+  add_particles(state.particles, model.materials, 0, lattice_positions(lattice));
+  initialize(model, state);
+  const fs::path file = fs::temp_directory_path() / ("blendem_resume_" + std::to_string(::getpid()) + ".bin");
+  int compared = 0;
+  // Several moments of the bed, each some steps after a build: the rows'
+  // touching pairs at the build decide their lanes, and by then many rows of
+  // equal length differ in them.
+  for (int moment = 0; moment < 4; ++moment) {
+    advance(model, state, 500);
+    const NeighborList& list = state.neighbors;
+    write_checkpoint(file.string(), state, 42);
+    State again;
+    read_checkpoint(file.string(), 42, again);
+    resume(model, again);
+    EXPECT_EQ(again.neighbors.lane_row, list.lane_row) << "moment " << moment;
+    EXPECT_EQ(again.neighbors.touch_width, list.touch_width) << "moment " << moment;
+    EXPECT_EQ(again.neighbors.slice_start, list.slice_start) << "moment " << moment;
+    State straight = state;
+    advance(model, straight, 300);
+    advance(model, again, 300);
+    EXPECT_TRUE(same_bits(straight.particles, again.particles)) << "moment " << moment;
+    ++compared;
+  }
+  fs::remove(file);
+  omp_set_num_threads(saved);
+  EXPECT_EQ(compared, 4);
+  EXPECT_GT(state.diagnostics.contacts, 1000u) << "the bed should be in contact";
+  EXPECT_GT(state.rebuilds, 3u);
+}
+
+}  // namespace
+}  // namespace blendem
