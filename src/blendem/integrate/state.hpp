@@ -66,6 +66,8 @@ struct PhaseTimers {
   std::array<double, kPhaseCount> seconds{};
 };
 
+inline constexpr std::size_t kCullTile = 64;  // beads a tile of the wall culling; divides kReduceBlock
+
 struct State {
   double time = 0;           // s
   std::uint64_t step = 0;
@@ -95,6 +97,13 @@ struct State {
   // [i * body count + k]: its wall slots were freed then and nothing has
   // touched them since, so they are not read again. Zeroed by each measure.
   std::vector<std::uint8_t> culled_last;
+  // [tile * body count + k], tiles of kCullTile beads: the smallest budget of
+  // the tile's beads, and 1 where every bead of the tile was culled from the
+  // body in the last force evaluation (so all their culled_last are 1): while
+  // the body has turned less than the floor the tile is not visited at all.
+  // Both taken afresh by each measure.
+  std::vector<float> tile_cull_floor;
+  std::vector<std::uint8_t> tile_culled_last;
 
   // Scratch, sized once; kernels write their block partials here.
   std::vector<BlockDiagnostics> block_diagnostics;
@@ -115,6 +124,7 @@ inline std::size_t state_bytes(const State& s) {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return s.particles.bytes() + s.neighbors.bytes() + s.spring_carry.bytes() + s.grid.bytes() + held(s.poses) +
          held(s.loads) + held(s.cull_budget) + held(s.cull_angle) + held(s.cull_slack) + held(s.culled_last) +
+         held(s.tile_cull_floor) + held(s.tile_culled_last) +
          held(s.block_diagnostics) + held(s.pair_block_done) + held(s.block_loads) + held(s.block_new_sets) + held(s.block_cull_floor);
 }
 

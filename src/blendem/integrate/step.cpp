@@ -1,6 +1,7 @@
 #include "blendem/integrate/step.hpp"
 
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -283,6 +284,17 @@ void measure_cull_budget(const Model& model, State& state) {
   // New budgets: every block is scanned for wall sets at the next step, which
   // takes its floor afresh (provide_wall_sets).
   state.block_cull_floor.assign(reduce_block_count(n) * bodies, -INFINITY);
+  const std::size_t tiles = (n + kCullTile - 1) / kCullTile;
+  state.tile_cull_floor.resize(tiles * bodies);
+  state.tile_culled_last.assign(tiles * bodies, 0);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t t = 0; t < static_cast<std::ptrdiff_t>(tiles); ++t)
+    for (std::size_t k = 0; k < bodies; ++k) {
+      float floor = INFINITY;
+      for (std::size_t i = t * kCullTile; i < std::min(n, (t + 1) * kCullTile); ++i)
+        floor = std::min(floor, state.cull_budget[i * bodies + k]);
+      state.tile_cull_floor[t * bodies + k] = floor;
+    }
 }
 
 void prepare_wall_culling(const Model& model, State& state) {
@@ -357,6 +369,24 @@ void provide_wall_sets(const Model& model, State& state, const double* turned, b
   }
 }
 
+// Bead i's wall terms into its force and torque and its block's diagnostics.
+inline void add_wall_terms(ParticleStore& p, BlockDiagnostics& diag, std::size_t i, const WallTerms& t) {
+  // No contact leaves t at +0, and the pair phase's sums are never −0
+  // (a sum that starts at +0 cannot become −0): adding would change no
+  // bit, so most beads' force and torque are not written again.
+  if (t.contacts == 0) return;
+  p.force[i] += t.force;
+  p.torque[i] += t.torque;
+  diag.wall_contacts += t.contacts;
+  diag.lost_wall_histories += t.lost_histories;
+  if (t.max_overlap_fraction > diag.max_overlap_fraction) {
+    diag.max_overlap_fraction = t.max_overlap_fraction;
+    diag.max_overlap_particle = static_cast<std::uint32_t>(i);
+    diag.max_overlap_partner = t.max_overlap_shape;
+    diag.max_overlap_with_wall = true;
+  }
+}
+
 void wall_forces(const Model& model, State& state) {
   ParticleStore& p = state.particles;
   const std::size_t n = p.size();
@@ -369,6 +399,8 @@ void wall_forces(const Model& model, State& state) {
     turned[k] = std::fabs(model.bodies[k].motion.angle_at(state.time) - state.cull_angle[k]);
   provide_wall_sets(model, state, turned, cull);
   const ParticleView view = view_of(p);  // after the pool has grown
+  static_assert(kReduceBlock % kCullTile == 0);
+  const bool tiled = bodies > 0 && cull && state.tile_culled_last.size() == (n + kCullTile - 1) / kCullTile * bodies;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     BlockDiagnostics& diag = state.block_diagnostics[b];
@@ -376,41 +408,50 @@ void wall_forces(const Model& model, State& state) {
     for (std::size_t k = 0; k < bodies; ++k) loads[k] = BodyLoad{};
     const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
     std::uint64_t culled_tests = 0;
-    for (std::size_t i = b * kReduceBlock; i < end; ++i) {
-      WallTerms t;
-      for (std::size_t k = 0; k < bodies; ++k) {
-        const Body& body = model.bodies[k];
-        if (culled(state, turned, cull, i, k, bodies)) {
-          // Out of reach: exactly what sampling would find (no contact, no
-          // history). Its slots are freed once; the flag is written only then.
-          ++culled_tests;
-          std::uint8_t& was_culled = state.culled_last[i * bodies + k];
-          if (was_culled) continue;
-          for (unsigned s = body.first_shape; p.wall_set[i] != kNoWallSet && s < body.first_shape + body.shape_count;
-               ++s)
-            release_wall_slot(p.wall_pool[p.wall_set[i]], static_cast<std::int16_t>(s));
-          was_culled = 1;
-          continue;
+    // Tile by tile: a tile whose beads are all out of reach of a body, and
+    // were at the last evaluation (their slots freed then), is not visited
+    // for that body (most of a bed's tiles, for every body).
+    for (std::size_t first = b * kReduceBlock; first < end; first += kCullTile) {
+      const std::size_t tile = first / kCullTile, last = std::min(end, first + kCullTile);
+      std::uint64_t visit = ~std::uint64_t{0};  // bit k: the tile's beads are visited for body k (tiled)
+      if (tiled) {
+        for (std::size_t k = 0; k < bodies; ++k)
+          if (state.tile_culled_last[tile * bodies + k] && turned[k] < state.tile_cull_floor[tile * bodies + k])
+            visit &= ~(std::uint64_t{1} << k);
+        const std::uint64_t every = bodies == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bodies) - 1;
+        const std::size_t skipped = bodies - static_cast<std::size_t>(std::popcount(visit & every));
+        culled_tests += (last - first) * skipped;
+        if (skipped == bodies) continue;
+      }
+      std::uint64_t all_culled = visit;  // bit k: every bead of the tile culled from body k (tiled)
+      for (std::size_t i = first; i < last; ++i) {
+        WallTerms t;
+        for (std::size_t k = 0; k < bodies; ++k) {
+          if (tiled && !(visit >> k & 1)) continue;
+          const Body& body = model.bodies[k];
+          if (culled(state, turned, cull, i, k, bodies)) {
+            // Out of reach: exactly what sampling would find (no contact, no
+            // history). Its slots are freed once; the flag is written only then.
+            ++culled_tests;
+            std::uint8_t& was_culled = state.culled_last[i * bodies + k];
+            if (was_culled) continue;
+            for (unsigned s = body.first_shape;
+                 p.wall_set[i] != kNoWallSet && s < body.first_shape + body.shape_count; ++s)
+              release_wall_slot(p.wall_pool[p.wall_set[i]], static_cast<std::int16_t>(s));
+            was_culled = 1;
+            continue;
+          }
+          if (tiled) all_culled &= ~(std::uint64_t{1} << k);
+          if (cull) state.culled_last[i * bodies + k] = 0;
+          wall_forces_of(static_cast<std::uint32_t>(i), view, model.shapes.data(), model.grids.data(),
+                         body.first_shape, body.shape_count, state.poses[k], body.motion.enabled,
+                         model.wall(k, p.type[i]), state.nominal_masses, dt, t, loads[k]);
         }
-        if (cull) state.culled_last[i * bodies + k] = 0;
-        wall_forces_of(static_cast<std::uint32_t>(i), view, model.shapes.data(), model.grids.data(), body.first_shape,
-                       body.shape_count, state.poses[k], body.motion.enabled, model.wall(k, p.type[i]),
-                       state.nominal_masses, dt, t, loads[k]);
+        add_wall_terms(p, diag, i, t);
       }
-      // No contact leaves t at +0, and the pair phase's sums are never −0
-      // (a sum that starts at +0 cannot become −0): adding would change no
-      // bit, so most beads' force and torque are not written again.
-      if (t.contacts == 0) continue;
-      p.force[i] += t.force;
-      p.torque[i] += t.torque;
-      diag.wall_contacts += t.contacts;
-      diag.lost_wall_histories += t.lost_histories;
-      if (t.max_overlap_fraction > diag.max_overlap_fraction) {
-        diag.max_overlap_fraction = t.max_overlap_fraction;
-        diag.max_overlap_particle = static_cast<std::uint32_t>(i);
-        diag.max_overlap_partner = t.max_overlap_shape;
-        diag.max_overlap_with_wall = true;
-      }
+      if (tiled)
+        for (std::size_t k = 0; k < bodies; ++k)
+          if (visit >> k & 1) state.tile_culled_last[tile * bodies + k] = all_culled >> k & 1;
     }
     diag.culled_wall_tests += culled_tests;
   }
