@@ -3,8 +3,12 @@
 #include "blendem/analysis/surface_velocity.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <random>
 
 namespace blendem {
 namespace {
@@ -74,6 +78,48 @@ TEST(SurfaceField, DepthIsAParameter) {
   const SurfaceField f = surface_field(bed.position, bed.radius, bed.velocity, {-65e-3, 0, 0}, {65e-3, 0.135, 0.25},
                                        27, 52, kD);
   for (std::size_t k = 0; k < f.count.size(); ++k) EXPECT_GT(f.vx[k], -1) << "a buried bead was counted";
+}
+
+TEST(SurfaceField, TheSameBitsOnAnyThreadCountAsSummedInBeadOrder) {
+  // A shuffled, jittered bed with random velocities: however the field is
+  // computed, on however many threads, its sums come in bead order.
+  Bed bed = layered_bed(3);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (std::size_t i = bed.position.size(); i > 1; --i) {
+    const std::size_t j = rng() % i;
+    std::swap(bed.position[i - 1], bed.position[j]);
+  }
+  for (std::size_t i = 0; i < bed.position.size(); ++i) {
+    bed.position[i] += Vec3{0.3 * kR * u(rng), 0.3 * kR * u(rng), 0.3 * kR * u(rng)};
+    bed.velocity[i] = {u(rng), u(rng), u(rng)};
+  }
+  const Vec3 lo{-65e-3, 0, 0}, hi{65e-3, 0.135, 0.25};
+  // One pass in bead order, as the field is defined.
+  const SurfaceField f1 = surface_field(bed.position, bed.radius, bed.velocity, lo, hi, 27, 52, 3 * kD);
+  std::vector<double> top(27 * 52, -INFINITY), vx(27 * 52, 0), vz(27 * 52, 0);
+  std::vector<unsigned> count(27 * 52, 0);
+  auto cell = [&](Vec3 r) {
+    const double x = (r.x - lo.x) / f1.dx, z = (r.z - lo.z) / f1.dz;
+    return x >= 0 && x < 27 && z >= 0 && z < 52 ? static_cast<int>(z) * 27 + static_cast<int>(x) : -1;
+  };
+  for (std::size_t i = 0; i < bed.position.size(); ++i)
+    if (const int k = cell(bed.position[i]); k >= 0) top[k] = std::max(top[k], bed.position[i].y + bed.radius[i]);
+  for (std::size_t i = 0; i < bed.position.size(); ++i)
+    if (const int k = cell(bed.position[i]); k >= 0 && !(bed.position[i].y < top[k] - 3 * kD))
+      ++count[k], vx[k] += bed.velocity[i].x, vz[k] += bed.velocity[i].z;
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    const SurfaceField f = surface_field(bed.position, bed.radius, bed.velocity, lo, hi, 27, 52, 3 * kD);
+    for (std::size_t k = 0; k < count.size(); ++k) {
+      ASSERT_EQ(f.count[k], count[k]) << threads << " threads, segment " << k;
+      const double mx = count[k] ? vx[k] / count[k] : 0, mz = count[k] ? vz[k] / count[k] : 0;
+      ASSERT_EQ(std::memcmp(&f.vx[k], &mx, sizeof mx), 0) << threads << " threads, segment " << k;
+      ASSERT_EQ(std::memcmp(&f.vz[k], &mz, sizeof mz), 0) << threads << " threads, segment " << k;
+    }
+  }
+  omp_set_num_threads(saved);
 }
 
 TEST(SurfaceProfiles, RotationAverageOfSegmentSpeeds) {
