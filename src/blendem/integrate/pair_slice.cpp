@@ -4,7 +4,14 @@
 #include <bit>
 #include <cmath>
 
-#include "blendem/core/simd_clones.hpp"
+// One binary for every x86-64 machine: the loader picks the widest clone the
+// CPU runs (AVX-512, AVX2, SSE2). Contraction into FMA is off for the whole
+// build (CMakeLists), so every clone rounds as the scalar kernel does.
+#if defined(__x86_64__) && !defined(BLENDEM_NATIVE_BUILD) && defined(__GNUC__) && !defined(__clang__)
+#define BLENDEM_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define BLENDEM_SIMD_CLONES
+#endif
 
 namespace blendem {
 
