@@ -401,6 +401,7 @@ void wall_forces(const Model& model, State& state) {
   const ParticleView view = view_of(p);  // after the pool has grown
   static_assert(kReduceBlock % kCullTile == 0);
   const bool tiled = bodies > 0 && cull && state.tile_culled_last.size() == (n + kCullTile - 1) / kCullTile * bodies;
+  const std::uint64_t every_body = bodies >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bodies) - 1;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     BlockDiagnostics& diag = state.block_diagnostics[b];
@@ -418,8 +419,7 @@ void wall_forces(const Model& model, State& state) {
         for (std::size_t k = 0; k < bodies; ++k)
           if (state.tile_culled_last[tile * bodies + k] && turned[k] < state.tile_cull_floor[tile * bodies + k])
             visit &= ~(std::uint64_t{1} << k);
-        const std::uint64_t every = bodies == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bodies) - 1;
-        const std::size_t skipped = bodies - static_cast<std::size_t>(std::popcount(visit & every));
+        const std::size_t skipped = bodies - static_cast<std::size_t>(std::popcount(visit & every_body));
         culled_tests += (last - first) * skipped;
         if (skipped == bodies) continue;
       }

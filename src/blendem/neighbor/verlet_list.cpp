@@ -311,6 +311,7 @@ std::vector<std::uint8_t> touching_at_build(std::span<const std::uint32_t> offse
                                             std::span<const std::uint32_t> partner, std::span<const Vec3> built_at,
                                             std::span<const double> radius) {
   const std::size_t n = offsets.empty() ? 0 : offsets.size() - 1;
+  if (built_at.size() < n || radius.size() < n) return {};  // no build to go by: dealt by length
   std::vector<std::uint8_t> touching(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t count = 0;
@@ -331,7 +332,8 @@ void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint3
               std::span<const Vec3> spring, NeighborList& list, std::span<const std::uint8_t> touching) {
   const std::size_t n = offsets.empty() ? 0 : offsets.size() - 1;
   list.row_length.resize(n);
-  // Unknown: the lanes are dealt by length alone, and the kernel takes every column.
+  // Without one count a row, the lanes are dealt by length alone and the
+  // kernel takes every column.
   list.row_touching.assign(touching.begin(), touching.end());
   if (list.row_touching.size() != n) list.row_touching.clear();
   for (std::size_t i = 0; i < n; ++i) list.row_length[i] = offsets[i + 1] - offsets[i];
