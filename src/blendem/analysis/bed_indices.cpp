@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "blendem/core/constants.hpp"
+#include "blendem/core/prefetch.hpp"
 
 namespace blendem {
 
@@ -27,15 +28,23 @@ std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const
   // list, each pair once (integer counts: the same on any thread count),
   // slice by slice in the order the slots are stored (padding lists the row
   // itself, and a lane with no row is all padding).
+  // The partners' positions of the slice two ahead are fetched first: the
+  // pass waits on them, not on its arithmetic. With one radius for all, the
+  // partners' radii are not read (the same sum).
   const NeighborList& list = state.neighbors;
   std::uint64_t contacts = 0, unlike0 = 0, unlike1 = 0, unlike2 = 0;
   const std::ptrdiff_t slices = list.row_count() == n ? static_cast<std::ptrdiff_t>(list.slice_count()) : 0;
+  const double uniform = state.uniform_radius;
+  constexpr std::ptrdiff_t kAhead = 2;
 #pragma omp parallel for schedule(static) reduction(+ : contacts, unlike0, unlike1, unlike2)
-  for (std::ptrdiff_t s = 0; s < slices; ++s)
+  for (std::ptrdiff_t s = 0; s < slices; ++s) {
+    if (s + kAhead < slices)
+      for (std::uint32_t e = list.slice_start[s + kAhead]; e < list.slice_start[s + kAhead + 1]; ++e)
+        prefetch(&p.position[list.neighbors[e]]);
     for (std::uint32_t e = list.slice_start[s]; e < list.slice_start[s + 1]; ++e) {
       const std::size_t i = list.lane_row[s * kSliceRows + e % kSliceRows], j = list.neighbors[e];
       if (i == kNoRow || j <= i) continue;
-      const double reach = p.radius[i] + p.radius[j];
+      const double reach = uniform > 0 ? uniform + uniform : p.radius[i] + p.radius[j];
       if (norm2(p.position[i] - p.position[j]) >= reach * reach) continue;
       ++contacts;
       const unsigned differ = bits[i] ^ bits[j];
@@ -43,6 +52,7 @@ std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const
       unlike1 += (differ >> 1) & 1;
       unlike2 += (differ >> 2) & 1;
     }
+  }
   const std::uint64_t unlike[3] = {unlike0, unlike1, unlike2};
   double y[3];  // the overall share of B per labelling, for the unlike-contact index
   std::uint64_t n_b0 = 0, n_b1 = 0, n_b2 = 0;

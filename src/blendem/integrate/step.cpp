@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "blendem/core/prefetch.hpp"
 #include "blendem/core/reduce.hpp"
 #include "blendem/integrate/force_kernels.hpp"
 #include "blendem/integrate/pair_slice.hpp"
@@ -105,21 +106,6 @@ static_assert(kReduceBlock % kLaneWindow == 0);
 // were alike within 2%, and fetching only positions and velocities, or no
 // forces and torques, gained less (BENCHMARKS.md, session 12).
 constexpr std::size_t kPrefetchSlices = 2;
-
-// GCC 12 drops __builtin_prefetch in prefetch_partners' loop as dead code
-// (session 11's binary held no prefetch at all), so on x86 the instruction
-// is written out.
-template <bool kWrite = false>
-inline void prefetch(const void* address) {
-#if defined(__x86_64__) && defined(__GNUC__)
-  if constexpr (kWrite)
-    asm volatile("prefetchw %0" : : "m"(*static_cast<const char*>(address)));
-  else
-    asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(address)));
-#else
-  __builtin_prefetch(address, kWrite ? 1 : 0);
-#endif
-}
 
 // The list's own lines for the loop below, this many slices further ahead:
 // the CPU's prefetchers did not have them in time, and the loop stalled on
