@@ -6,7 +6,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <cstring>
 #include <string>
 
 #include "blendem/fill/lattice.hpp"
@@ -42,22 +41,14 @@ ParticleStore run(int threads, unsigned chunk = 0, StepDiagnostics* diagnostics 
   return state.particles;
 }
 
-bool bitwise_equal(const ParticleStore& a, const ParticleStore& b) {
-  auto same = [](const auto& x, const auto& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
-  };
-  return same(a.id, b.id) && same(a.position, b.position) && same(a.velocity, b.velocity) &&
-         same(a.angular_velocity, b.angular_velocity) && same(a.force, b.force) && same(a.torque, b.torque);
-}
-
 TEST(Determinism, SameCaseTwiceAndOnOneAndTwoThreadsIsBitwiseIdentical) {
   const int saved = omp_get_max_threads();
   const ParticleStore one = run(1);
   const ParticleStore two = run(2);
   const ParticleStore two_again = run(2);
   omp_set_num_threads(saved);
-  EXPECT_TRUE(bitwise_equal(two, two_again));
-  EXPECT_TRUE(bitwise_equal(one, two));
+  EXPECT_TRUE(test::same_bits(two, two_again));
+  EXPECT_TRUE(test::same_bits(one, two));
 }
 
 TEST(Determinism, AdvanceInCallsOfManyStepsIsBitwiseStepByStep) {
@@ -69,8 +60,8 @@ TEST(Determinism, AdvanceInCallsOfManyStepsIsBitwiseStepByStep) {
   const ParticleStore seven = run(2, 7, &by_7);
   const ParticleStore five_hundred = run(1, 500, &by_500);
   omp_set_num_threads(saved);
-  EXPECT_TRUE(bitwise_equal(one, seven));
-  EXPECT_TRUE(bitwise_equal(one, five_hundred));
+  EXPECT_TRUE(test::same_bits(one, seven));
+  EXPECT_TRUE(test::same_bits(one, five_hundred));
   for (const StepDiagnostics* d : {&by_7, &by_500}) {
     EXPECT_EQ(d->contacts, by_step.contacts);
     EXPECT_EQ(d->max_speed, by_step.max_speed);

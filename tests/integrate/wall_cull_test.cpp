@@ -9,22 +9,20 @@
 #include "blendem/fill/placement.hpp"
 #include "blendem/integrate/step.hpp"
 #include "blendem/io/case_file.hpp"
+#include "support/scenario.hpp"
 
 namespace blendem {
 namespace {
 
+// The particles' kinematics and forces, and their wall slots, bit for bit.
 bool bitwise_equal(const ParticleStore& a, const ParticleStore& b) {
-  auto same = [](const auto& x, const auto& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
-  };
   bool slots = a.size() == b.size();
   for (std::size_t i = 0; slots && i < a.size(); ++i) {
     const WallSlots sa = a.wall_slots_of(i), sb = b.wall_slots_of(i);
     slots = std::memcmp(sa.shape, sb.shape, sizeof(sa.shape)) == 0 &&
             std::memcmp(sa.spring, sb.spring, sizeof(sa.spring)) == 0;
   }
-  return slots && same(a.id, b.id) && same(a.position, b.position) && same(a.velocity, b.velocity) &&
-         same(a.angular_velocity, b.angular_velocity) && same(a.force, b.force) && same(a.torque, b.torque);
+  return slots && test::same_bits(a, b);
 }
 
 struct Outcome {

@@ -6,7 +6,6 @@
 #include <omp.h>
 #include <unistd.h>
 
-#include <cstring>
 #include <filesystem>
 #include <string>
 
@@ -31,14 +30,6 @@ Model stirred_box() {
   model.bodies[paddle].motion = {true, {0.01, 0.034, 0.01}, {0, 0, 1}, 20.0, 0.01, 0};
   model.build_contact_laws();
   return model;
-}
-
-bool same_bits(const ParticleStore& a, const ParticleStore& b) {
-  auto same = [](const auto& x, const auto& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
-  };
-  return same(a.id, b.id) && same(a.position, b.position) && same(a.velocity, b.velocity) &&
-         same(a.angular_velocity, b.angular_velocity) && same(a.force, b.force) && same(a.torque, b.torque);
 }
 
 TEST(CheckpointResume, TheListIsLaidOutAsItsBuildLaidItAndTheStepsThatFollowAreBitwiseTheSame) {
@@ -68,7 +59,7 @@ TEST(CheckpointResume, TheListIsLaidOutAsItsBuildLaidItAndTheStepsThatFollowAreB
     State straight = state;
     advance(model, straight, 300);
     advance(model, again, 300);
-    EXPECT_TRUE(same_bits(straight.particles, again.particles)) << "moment " << moment;
+    EXPECT_TRUE(test::same_bits(straight.particles, again.particles)) << "moment " << moment;
     ++compared;
   }
   fs::remove(file);

@@ -1,5 +1,6 @@
 #pragma once
 // Small models and states built in code for the tests.
+#include <cstring>
 #include <vector>
 
 #include "blendem/integrate/model.hpp"
@@ -36,6 +37,16 @@ inline unsigned add_box(Model& model, Vec3 lo, Vec3 hi, double restitution, doub
   model.bodies[b].is_container = true;
   model.build_contact_laws();
   return b;
+}
+
+// Whether two particle stores hold the same ids, positions, velocities,
+// spins, forces and torques, bit for bit.
+inline bool same_bits(const ParticleStore& a, const ParticleStore& b) {
+  auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
+  };
+  return same(a.id, b.id) && same(a.position, b.position) && same(a.velocity, b.velocity) &&
+         same(a.angular_velocity, b.angular_velocity) && same(a.force, b.force) && same(a.torque, b.torque);
 }
 
 }  // namespace blendem::test
