@@ -18,14 +18,17 @@ out_json = os.path.join(work, "bench.json")
 run = subprocess.run([exe, "bench", "-n", "2000", "-s", "3", "-t", "1", "--cache", os.path.join(work, "cache"),
                       "--json", out_json], capture_output=True, text=True, check=True)
 failures = []
-for needle in ("particle-steps/s", "bytes per particle", "of which particles", "phases (s per step, share)"):
+for needle in ("particle-steps/s", "core share", "bytes per particle", "of which particles",
+               "phases (s per step, share)"):
     if needle not in run.stdout:
         failures.append(f"stdout lacks '{needle}'")
 figures = json.load(open(out_json))
-for key in ("particle_steps_per_s", "bytes_per_particle", "bytes_per_particle_by_part", "phase_seconds_per_step",
+for key in ("particle_steps_per_s", "core_share", "bytes_per_particle", "bytes_per_particle_by_part", "phase_seconds_per_step",
             "analysis_seconds", "vtk_snapshot_seconds"):
     if key not in figures:
         failures.append(f"JSON lacks '{key}'")
+if not failures and not 0 < figures["core_share"] <= 1.5:
+    failures.append(f"core share {figures['core_share']}")
 if not failures:
     parts = figures["bytes_per_particle_by_part"]
     total = sum(parts.values())

@@ -1,7 +1,10 @@
 // More threads than cores make a run slower, not faster (every phase waits on
 // the threads that share a core), so `run` says so on stderr; with threads
-// within the cores it says nothing.
+// within the cores it says nothing. Another process on the run's cores slows
+// it as much, and the run says so too, from the CPU time it got.
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,14 +20,44 @@ namespace {
 
 struct Outcome {
   int code = -1;
-  std::string err;
+  std::string err, summary;
 };
 
-Outcome run_fixed_case(int threads) {
+// The first CPU this process may run on.
+int first_cpu() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return 0;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) return c;
+  return 0;
+}
+
+// A process that keeps CPU `cpu` busy until it is killed (or for 60 s).
+pid_t start_busy_process(int cpu) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    sched_setaffinity(0, sizeof set, &set);
+    alarm(60);
+    for (;;) asm volatile("" ::: "memory");
+  }
+  return pid;
+}
+
+std::string summary_number(const std::string& summary, const std::string& key) {
+  const std::size_t at = summary.find("\"" + key + "\":");
+  return at == std::string::npos ? "" : summary.substr(at + key.size() + 3, 12);
+}
+
+// `prefix` goes before the command (e.g. taskset).
+Outcome run_fixed_case(int threads, const std::string& prefix = "") {
   const fs::path dir = fs::temp_directory_path() / ("blendem_threads_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string err = (dir / "stderr.txt").string();
-  const std::string cmd = std::string(BLENDEM_EXE) + " run " + BLENDEM_SOURCE_DIR +
+  const std::string cmd = prefix + std::string(BLENDEM_EXE) + " run " + BLENDEM_SOURCE_DIR +
                           "/tests/regression/fixed_case.toml --quiet --force --out " + (dir / "out").string() +
                           " --threads " + std::to_string(threads) + " >/dev/null 2>" + err;
   const int status = std::system(cmd.c_str());
@@ -32,6 +65,8 @@ Outcome run_fixed_case(int threads) {
   o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream in(err);
   o.err.assign(std::istreambuf_iterator<char>(in), {});
+  std::ifstream summary(dir / "out" / "summary.json");
+  o.summary.assign(std::istreambuf_iterator<char>(summary), {});
   fs::remove_all(dir);
   return o;
 }
@@ -50,6 +85,23 @@ TEST(ThreadCount, OneThreadIsNotWarnedOf) {
   const Outcome o = run_fixed_case(1);
   EXPECT_EQ(o.code, 0) << o.err;
   EXPECT_EQ(o.err.find("warning"), std::string::npos) << o.err;
+  EXPECT_EQ(o.err.find("core's time"), std::string::npos) << o.err;
+  // Alone, the thread had its core.
+  EXPECT_GT(std::stod(summary_number(o.summary, "core_share")), 0.75) << o.summary;
+}
+
+TEST(ThreadCount, ARunThatSharesItsCoreWithAnotherProcessSaysSo) {
+  const int cpu = first_cpu();
+  const pid_t busy = start_busy_process(cpu);
+  ASSERT_GT(busy, 0);
+  const Outcome o = run_fixed_case(1, "taskset -c " + std::to_string(cpu) + " ");
+  kill(busy, SIGKILL);
+  waitpid(busy, nullptr, 0);
+  EXPECT_EQ(o.code, 0) << o.err;
+  // Two processes on one core: about half each.
+  EXPECT_NE(o.err.find("the run's 1 thread got "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("% of its core's time: other processes"), std::string::npos) << o.err;
+  EXPECT_LT(std::stod(summary_number(o.summary, "core_share")), 0.75) << o.summary;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "blendem/analysis/bed_indices.hpp"
 #include "blendem/app/commands.hpp"
+#include "blendem/core/core_share.hpp"
 #include "blendem/core/reduce.hpp"
 #include "blendem/core/version.hpp"
 #include "blendem/integrate/step.hpp"
@@ -86,6 +87,7 @@ int bench_command(const BenchOptions& options) {
   State& state = bed.state;
   std::uint64_t rebuilds_before = 0;
   double wall = 0;
+  CoreShare core_share(threads);
   try {
     if (options.from_run.empty()) initialize(model, state);
     advance(model, state, 10);  // warm the caches and the list
@@ -96,7 +98,9 @@ int bench_command(const BenchOptions& options) {
     state.timers = PhaseTimers{};
     rebuilds_before = state.rebuilds;
     const auto start = std::chrono::steady_clock::now();
+    core_share.start();
     advance(model, state, static_cast<std::uint64_t>(options.steps));
+    core_share.stop();
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   } catch (const StepFault& e) {
     // A state that a runtime guard stops (a run folder's case on the edge):
@@ -124,6 +128,12 @@ int bench_command(const BenchOptions& options) {
   std::printf("  particle-steps/s      %.4g\n", rate);
   std::printf("  ns per particle-step  %.2f\n", 1e9 / rate);
   std::printf("  s per step            %.4g\n", wall / options.steps);
+  // Figures taken while other processes ran on the same cores are not the machine's.
+  std::printf("  core share            %.2f (the threads' CPU time over the wall time and threads)\n",
+              core_share.share());
+  // Judged only with a core for each thread (more are warned of apart, and sleep in OpenMP's waits).
+  if (threads <= usable_cores() && core_share.share() < kSharedCoresBelow)
+    std::fprintf(stderr, "blendem: warning: bench: %s\n", shared_cores_warning(core_share.share(), threads).c_str());
   std::printf("  bytes per particle    %.0f (%.0f with the walls' %.1f MB of SDF grids)\n", bytes / n,
               (bytes + wall_bytes) / n, wall_bytes / 1e6);
   // Where the bytes are: the particle arrays, the list, the springs carried
@@ -162,6 +172,7 @@ int bench_command(const BenchOptions& options) {
                         {"threads", threads},
                         {"particle_steps_per_s", rate},
                         {"ns_per_particle_step", 1e9 / rate},
+                        {"core_share", core_share.share()},
                         {"bytes_per_particle", bytes / n},
                         {"bytes_per_particle_with_walls", (bytes + wall_bytes) / n},
                         {"contacts_per_particle", coordination}};

@@ -53,8 +53,10 @@ int main(int argc, char** argv) {
       "bench",
       "Benchmark the step on the reference bed: Table 1 beads on a 1.65 mm lattice filling a square box to\n"
       "82.5 mm, settled under gravity (settled once and cached), or in the reference mixer (--case mixer).\n"
-      "Prints particle-steps/s, ns per particle-step, bytes and contacts per particle, the time of each phase\n"
-      "of the step, and of one analysis (mixing indices and surface field) and one VTK snapshot of the beads.");
+      "Prints particle-steps/s, ns per particle-step, the share of their cores the threads got (well below 1:\n"
+      "other processes ran on them, and the figures are not the machine's; it warns), bytes and contacts per\n"
+      "particle, the time of each phase of the step, and of one analysis (mixing indices and surface field)\n"
+      "and one VTK snapshot of the beads.");
   bench_cmd->add_option("--case", bench.bench_case,
                         "bed: the settled box of issue 6 (default); mixer: the reference ribbon mixer (SPEC §4,\n"
                         "SDF walls) filled with Table 1 beads and settled once (cached), the blade at 60 rpm")

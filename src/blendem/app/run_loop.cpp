@@ -13,6 +13,7 @@
 #include "blendem/app/fill_phase.hpp"
 #include "blendem/app/progress.hpp"
 #include "blendem/app/signals.hpp"
+#include "blendem/core/core_share.hpp"
 #include "blendem/core/version.hpp"
 #include "blendem/integrate/step.hpp"
 #include "blendem/io/atomic_file.hpp"
@@ -35,6 +36,10 @@ using Clock = std::chrono::steady_clock;
 // the paper's mixer on two cores): the loop looks for signals and the
 // checkpoint interval between calls.
 constexpr std::uint64_t kRunChunk = 32;
+// Seconds of stepping over which the run measures its share of the cores.
+constexpr double kShareWindow = 10;
+// Stepping shorter than this says little of the cores (start-up faults).
+constexpr double kShortestJudged = 0.05;
 
 std::string snapshot_name(std::uint64_t step) {
   char buf[64];
@@ -43,7 +48,7 @@ std::string snapshot_name(std::uint64_t step) {
 }
 
 nlohmann::json summary_of(const RunSetup& s, const std::string& status, const std::string& failure, double wall,
-                          std::uint64_t steps_this_session, std::size_t leaks) {
+                          std::uint64_t steps_this_session, std::size_t leaks, double core_share) {
   const Model& model = s.run_case.model;
   const State& state = s.state;
   const double rate = wall > 0 ? static_cast<double>(steps_this_session) * state.particles.size() / wall : 0;
@@ -60,6 +65,7 @@ nlohmann::json summary_of(const RunSetup& s, const std::string& status, const st
       {"time_step_s", model.time_step},
       {"wall_time_s", wall},
       {"particle_steps_per_second", rate},
+      {"core_share", core_share},
       {"final_kinetic_energy_J", state.initialized ? kinetic_energy(state) : 0.0},
       {"leaks", leaks},
       {"neighbor_rebuilds", state.rebuilds},
@@ -103,6 +109,10 @@ int run_loop(RunSetup& s, const RunOptions& options) {
   const auto wall_start = Clock::now();
   const std::uint64_t first_step = state.step;
   std::string status = "finished", failure;
+  // Judged only with a core for each thread: more threads than cores are
+  // warned of apart (apply_thread_count), and they sleep in OpenMP's waits.
+  const bool judge_share = s.threads <= usable_cores();
+  CoreShare core_share(s.threads), window_share(s.threads);
   std::size_t leaks = 0;
   int code = kExitOk;
   try {
@@ -145,7 +155,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
     Progress progress(c.duration, state.particles.size(), c.output.log_interval, options.quiet);
     progress.update(state.time, state.step, leaks);
     auto last_checkpoint = Clock::now();
-    bool warned_lost_histories = false;
+    bool warned_lost_histories = false, warned_shared_cores = false;
     while (state.step < total_steps) {
       if (stop_requested() || (options.stop_at_step > 0 && state.step >= options.stop_at_step)) {
         progress.finish();
@@ -170,7 +180,18 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       before_next(snapshot_every);
       if (mixing) before_next(analysis_every);
       if (options.stop_at_step > 0) next = std::min(next, std::max(options.stop_at_step, state.step + 1));
+      core_share.start(), window_share.start();
       advance(model, state, next - state.step);
+      core_share.stop(), window_share.stop();
+      // Measured over stretches of some seconds of stepping, so that a short
+      // hiccup does not warn; said once.
+      if (window_share.wall_seconds() >= kShareWindow) {
+        if (judge_share && window_share.share() < kSharedCoresBelow && !warned_shared_cores) {
+          spdlog::warn("at t = {:.6g} s, {}", state.time, shared_cores_warning(window_share.share(), s.threads));
+          warned_shared_cores = true;
+        }
+        window_share = CoreShare(s.threads);
+      }
       if (state.step % series_every == 0 || state.step == total_steps) {
         if (state.diagnostics.lost_wall_histories > 0 && !warned_lost_histories) {
           spdlog::warn("a bead touched more than {} wall shapes at once at t = {:.6g} s; the extra contacts run "
@@ -193,6 +214,11 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       progress.finish();
       write_checkpoint(checkpoint, state, s.case_hash);
     }
+    // Not warned over a window (a run shorter than one, or one whose last part
+    // shared): judged as a whole at its end.
+    if (judge_share && !warned_shared_cores && core_share.wall_seconds() > kShortestJudged &&
+        core_share.share() < kSharedCoresBelow)
+      spdlog::warn("while it stepped, {}", shared_cores_warning(core_share.share(), s.threads));
   } catch (const StepFault& e) {
     status = "stopped by a runtime guard";
     failure = e.what();
@@ -205,7 +231,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
     code = kExitFailure;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  const nlohmann::json summary = summary_of(s, status, failure, wall, state.step - first_step, leaks);
+  const nlohmann::json summary = summary_of(s, status, failure, wall, state.step - first_step, leaks, core_share.share());
   try {
     write_file_atomically((out / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
   } catch (const std::runtime_error& e) {

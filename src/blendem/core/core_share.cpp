@@ -1,0 +1,39 @@
+#include "blendem/core/core_share.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+
+namespace blendem {
+namespace {
+
+double wall_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// All the process's threads together.
+double cpu_now() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace
+
+void CoreShare::start() { wall_at_ = wall_now(), cpu_at_ = cpu_now(); }
+
+void CoreShare::stop() { wall_ += wall_now() - wall_at_, cpu_ += cpu_now() - cpu_at_; }
+
+double CoreShare::share() const { return wall_ > 0 && threads_ > 0 ? cpu_ / (wall_ * threads_) : 1.0; }
+
+std::string shared_cores_warning(double share, int threads) {
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "the run's %d thread%s got %.0f%% of %s time: other processes (in a virtual machine, perhaps other "
+                "guests) run on the same cores, and a run that shares its cores is several times slower than alone "
+                "(run one at a time, or give each fewer --threads so that they add up to the cores)",
+                threads, threads == 1 ? "" : "s", 100 * share, threads == 1 ? "its core's" : "their cores'");
+  return line;
+}
+
+}  // namespace blendem

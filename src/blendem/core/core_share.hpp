@@ -1,0 +1,32 @@
+#pragma once
+// How much of its cores a process got while it stepped.
+#include <string>
+
+namespace blendem {
+
+// The CPU time the process (all its threads) got over the stretches it
+// stepped, as a share of what `threads` threads would have had on cores of
+// their own. Well below 1, other processes run on the same cores: OpenMP
+// threads spin at each barrier, so a run that shares its cores slows down
+// several times, not twice (README, "Threads").
+class CoreShare {
+ public:
+  explicit CoreShare(int threads) : threads_(threads) {}
+  void start();  // before a stretch of steps
+  void stop();   // after it
+  double wall_seconds() const { return wall_; }
+  double share() const;  // 1 when nothing was measured
+
+ private:
+  int threads_;
+  double wall_ = 0, cpu_ = 0, wall_at_ = 0, cpu_at_ = 0;
+};
+
+// Below this share a run says that it shares its cores (alone, runs measure
+// 0.98–1.01; two 2-thread runs on two cores 0.49 each).
+inline constexpr double kSharedCoresBelow = 0.75;
+
+// The warning for a share below kSharedCoresBelow, one line.
+std::string shared_cores_warning(double share, int threads);
+
+}  // namespace blendem

@@ -1,0 +1,61 @@
+// The share of its cores a process got while it stepped: the CPU time of all
+// its threads over the wall time and the threads (core/core_share.hpp).
+#include "blendem/core/core_share.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+namespace blendem {
+namespace {
+
+// Keeps this thread on its core for `seconds` of wall time.
+void spin(double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  volatile unsigned long long n = 0;
+  while (std::chrono::steady_clock::now() < end) n = n + 1;
+}
+
+TEST(CoreShare, NothingMeasuredIsAWholeShare) { EXPECT_EQ(CoreShare(2).share(), 1.0); }
+
+TEST(CoreShare, AStretchSpentAsleepGotNoneOfItsCore) {
+  CoreShare share(1);
+  share.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  share.stop();
+  EXPECT_GE(share.wall_seconds(), 0.19);
+  EXPECT_LT(share.share(), 0.1);
+}
+
+TEST(CoreShare, OneBusyThreadGetsItsCoreAndHalfOfTwo) {
+  CoreShare one(1), two(2);
+  one.start(), two.start();
+  spin(0.3);
+  one.stop(), two.stop();
+  // Alone on a core a busy thread gets all of it (bounds that leave room for
+  // a busy test machine, and still tell one core from two).
+  EXPECT_GT(one.share(), 0.6);
+  EXPECT_LT(one.share(), 1.05);
+  EXPECT_NEAR(two.share(), one.share() / 2, 0.02);
+}
+
+TEST(CoreShare, StretchesAddUpAndTheGapsBetweenThemDoNotCount) {
+  CoreShare share(1);
+  for (int k = 0; k < 3; ++k) {
+    share.start();
+    spin(0.05);
+    share.stop();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // not stepping: not counted
+  }
+  EXPECT_NEAR(share.wall_seconds(), 0.15, 0.03);
+  EXPECT_GT(share.share(), 0.6);
+}
+
+TEST(CoreShare, TheWarningSaysHowMuchOfHowManyCores) {
+  EXPECT_NE(shared_cores_warning(0.49, 2).find("the run's 2 threads got 49% of their cores' time"), std::string::npos);
+  EXPECT_NE(shared_cores_warning(0.3, 1).find("the run's 1 thread got 30% of its core's time"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace blendem
