@@ -23,8 +23,8 @@ for needle in ("particle-steps/s", "core share", "bytes per particle", "of which
     if needle not in run.stdout:
         failures.append(f"stdout lacks '{needle}'")
 figures = json.load(open(out_json))
-for key in ("particle_steps_per_s", "core_share", "bytes_per_particle", "bytes_per_particle_by_part", "phase_seconds_per_step",
-            "analysis_seconds", "vtk_snapshot_seconds"):
+for key in ("particle_steps_per_s", "core_share", "bytes_per_particle", "bytes_per_particle_by_part",
+            "phase_seconds_per_step", "analysis_seconds", "vtk_snapshot_seconds"):
     if key not in figures:
         failures.append(f"JSON lacks '{key}'")
 if not failures and not 0 < figures["core_share"] <= 1.5:

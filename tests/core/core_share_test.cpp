@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <thread>
 
 namespace blendem {
@@ -50,6 +51,17 @@ TEST(CoreShare, StretchesAddUpAndTheGapsBetweenThemDoNotCount) {
   }
   EXPECT_NEAR(share.wall_seconds(), 0.15, 0.03);
   EXPECT_GT(share.share(), 0.6);
+}
+
+TEST(CoreShare, JudgedWithACoreForEachSpinningThread) {
+  unsetenv("OMP_WAIT_POLICY");
+  EXPECT_TRUE(core_share_judged(2, 2));
+  EXPECT_FALSE(core_share_judged(3, 2));
+  setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+  EXPECT_FALSE(core_share_judged(1, 2));
+  setenv("OMP_WAIT_POLICY", "active", 1);
+  EXPECT_TRUE(core_share_judged(1, 2));
+  unsetenv("OMP_WAIT_POLICY");
 }
 
 TEST(CoreShare, TheWarningSaysHowMuchOfHowManyCores) {

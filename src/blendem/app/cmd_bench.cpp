@@ -131,8 +131,7 @@ int bench_command(const BenchOptions& options) {
   // Figures taken while other processes ran on the same cores are not the machine's.
   std::printf("  core share            %.2f (the threads' CPU time over the wall time and threads)\n",
               core_share.share());
-  // Judged only with a core for each thread (more are warned of apart, and sleep in OpenMP's waits).
-  if (threads <= usable_cores() && core_share.share() < kSharedCoresBelow)
+  if (core_share_judged(threads, usable_cores()) && core_share.share() < kSharedCoresBelow)
     std::fprintf(stderr, "blendem: warning: bench: %s\n", shared_cores_warning(core_share.share(), threads).c_str());
   std::printf("  bytes per particle    %.0f (%.0f with the walls' %.1f MB of SDF grids)\n", bytes / n,
               (bytes + wall_bytes) / n, wall_bytes / 1e6);

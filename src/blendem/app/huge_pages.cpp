@@ -2,7 +2,7 @@
 // on transparent huge pages where the kernel gives them only on request
 // (Debian's default, `madvise`): the pair kernel's scattered reads of the
 // partners and the wall kernel's of the grids then miss the TLB far less.
-// Measured (BENCHMARKS.md, session 15): the mixer +5%, the 100 000 bed +2–3%.
+// Measured (BENCHMARKS.md, session 15): the mixer +5%, the beds within the noise.
 // Only in the executable: the library and its tests keep the default
 // allocator, and the sanitizer builds their own.
 #include <cstdlib>
@@ -24,7 +24,7 @@
 namespace {
 
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
-// Below two huge pages the rounding would waste more than the TLB saves.
+// Smaller ones would spend address space on the alignment for little TLB reach.
 constexpr std::size_t kHugeFrom = 2 * kHugePage;
 
 void* allocate(std::size_t size) {

@@ -109,9 +109,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
   const auto wall_start = Clock::now();
   const std::uint64_t first_step = state.step;
   std::string status = "finished", failure;
-  // Judged only with a core for each thread: more threads than cores are
-  // warned of apart (apply_thread_count), and they sleep in OpenMP's waits.
-  const bool judge_share = s.threads <= usable_cores();
+  const bool judge_share = core_share_judged(s.threads, usable_cores());
   CoreShare core_share(s.threads), window_share(s.threads);
   std::size_t leaks = 0;
   int code = kExitOk;
@@ -231,7 +229,8 @@ int run_loop(RunSetup& s, const RunOptions& options) {
     code = kExitFailure;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  const nlohmann::json summary = summary_of(s, status, failure, wall, state.step - first_step, leaks, core_share.share());
+  const nlohmann::json summary =
+      summary_of(s, status, failure, wall, state.step - first_step, leaks, core_share.share());
   try {
     write_file_atomically((out / "summary.json").string(), [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
   } catch (const std::runtime_error& e) {

@@ -1,7 +1,10 @@
 #include "blendem/core/core_share.hpp"
 
+#include <strings.h>
+
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 
 namespace blendem {
@@ -25,6 +28,11 @@ void CoreShare::start() { wall_at_ = wall_now(), cpu_at_ = cpu_now(); }
 void CoreShare::stop() { wall_ += wall_now() - wall_at_, cpu_ += cpu_now() - cpu_at_; }
 
 double CoreShare::share() const { return wall_ > 0 && threads_ > 0 ? cpu_ / (wall_ * threads_) : 1.0; }
+
+bool core_share_judged(int threads, int cores) {
+  const char* policy = std::getenv("OMP_WAIT_POLICY");
+  return threads <= cores && !(policy && strcasecmp(policy, "passive") == 0);
+}
 
 std::string shared_cores_warning(double share, int threads) {
   char line[400];

@@ -26,6 +26,12 @@ class CoreShare {
 // 0.98–1.01; two 2-thread runs on two cores 0.49 each).
 inline constexpr double kSharedCoresBelow = 0.75;
 
+// Whether a run's share says anything of other processes: with a core for
+// each thread (more threads than cores are warned of apart, and they sleep in
+// OpenMP's waits), and threads that spin while they wait (not with
+// OMP_WAIT_POLICY=passive, when they sleep whenever one waits for another).
+bool core_share_judged(int threads, int cores);
+
 // The warning for a share below kSharedCoresBelow, one line.
 std::string shared_cores_warning(double share, int threads);
 
