@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 
@@ -101,9 +103,31 @@ void mark_neighbors(const CellCandidates& c, std::uint32_t i, Vec3 ri, double Ri
   }
 }
 
+// The listed candidates in candidate order: row[k] their indices, touch[k]
+// whether they touch; returns how many. Eight flags at a time, visiting only
+// the listed ones (about one candidate in eight): the loop over every
+// candidate was a sixth of a build.
+std::uint32_t compact_row(const CellCandidates& c, const std::uint8_t* ok, std::uint32_t* row, std::uint8_t* touch) {
+  std::uint32_t length = 0;
+  for (std::uint32_t w = 0; w < c.count; w += 8) {
+    std::uint64_t flags;
+    std::memcpy(&flags, ok + w, sizeof flags);
+    // Bit b: bit 0 of byte b, the listed flag of candidate w + b.
+    std::uint64_t listed = ((flags & 0x0101010101010101ull) * 0x0102040810204080ull) >> 56;
+    if (c.count - w < 8) listed &= (std::uint64_t{1} << (c.count - w)) - 1;
+    for (; listed != 0; listed &= listed - 1) {
+      const std::uint32_t q = w + static_cast<std::uint32_t>(std::countr_zero(listed));
+      row[length] = c.index[q];
+      touch[length] = ok[q] >> 1;
+      ++length;
+    }
+  }
+  return length;
+}
+
 struct RowScratch {
   CellCandidates cand;
-  alignas(64) std::uint8_t ok[CellCandidates::kMax];
+  alignas(64) std::uint8_t ok[CellCandidates::kMax] = {};  // compact_row reads whole words
   alignas(64) std::uint32_t row[CellCandidates::kMax];
   alignas(64) std::uint8_t touch[CellCandidates::kMax];
   std::vector<std::uint32_t> long_row;  // for a cell whose candidates do not fit
@@ -131,13 +155,7 @@ void for_each_row(const CellGrid& grid, std::span<const Vec3> positions, std::sp
         const std::uint32_t i = grid.particles[k];
         if (gathered) {
           mark_neighbors(t.cand, i, positions[i], radius[i], skin, t.ok);
-          std::uint32_t length = 0;
-          for (std::uint32_t q = 0; q < t.cand.count; ++q) {
-            t.row[length] = t.cand.index[q];
-            t.touch[length] = t.ok[q] >> 1;
-            length += t.ok[q] & 1;
-          }
-          visit(i, t.row, t.touch, length);
+          visit(i, t.row, t.touch, compact_row(t.cand, t.ok, t.row, t.touch));
           continue;
         }
         t.long_row.clear();
@@ -426,7 +444,14 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
   std::vector<std::uint32_t>& found = list.found;
   std::size_t need = 2 * n + std::max(list.entries, 4 * n);
   std::atomic<std::size_t> used{0};
-  std::vector<std::vector<std::uint32_t>> local(static_cast<std::size_t>(omp_get_max_threads()));
+  // Each thread's buffer on a cache line of its own: side by side, every
+  // push_back of one thread took the line of the other's size away (false
+  // sharing: a quarter of the mixer's search on two threads, BENCHMARKS.md,
+  // session 15).
+  struct alignas(64) Local {
+    std::vector<std::uint32_t> words;
+  };
+  std::vector<Local> local(static_cast<std::size_t>(omp_get_max_threads()));
   for (int attempt = 0; attempt < 2; ++attempt) {
     size_for_reuse(found, std::max(found.size(), need));
     found.resize(found.capacity());  // all of it: the slack is what a longer list may take
@@ -439,7 +464,7 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
     for_each_row(
         grid, positions, radius, skin,
         [&](std::uint32_t i, const std::uint32_t* row, const std::uint8_t* touch, std::uint32_t length) {
-          std::vector<std::uint32_t>& mine = local[omp_get_thread_num()];
+          std::vector<std::uint32_t>& mine = local[omp_get_thread_num()].words;
           mine.push_back(i);
           mine.push_back(length);
           // The touching partners first, so that a slice's last columns hold
@@ -453,7 +478,7 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
           list.row_touching[i] = static_cast<std::uint8_t>(std::min<std::uint32_t>(touching, 255));
           if (mine.size() >= 4096) flush(mine);
         },
-        [&] { flush(local[omp_get_thread_num()]); });
+        [&] { flush(local[omp_get_thread_num()].words); });
     if (used <= found.size()) break;
     need = used;
   }
