@@ -105,7 +105,7 @@ void mark_neighbors(const CellCandidates& c, std::uint32_t i, Vec3 ri, double Ri
 
 // The listed candidates in candidate order: row[k] their indices, touch[k]
 // whether they touch; returns how many. Eight flags at a time, visiting only
-// the listed ones (about one candidate in eight): the loop over every
+// the listed ones (about one candidate in ten): the loop over every
 // candidate was a sixth of a build.
 std::uint32_t compact_row(const CellCandidates& c, const std::uint8_t* ok, std::uint32_t* row, std::uint8_t* touch) {
   std::uint32_t length = 0;
