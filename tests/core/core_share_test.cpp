@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdlib>
 #include <thread>
 
@@ -43,14 +44,22 @@ TEST(CoreShare, OneBusyThreadGetsItsCoreAndHalfOfTwo) {
 
 TEST(CoreShare, StretchesAddUpAndTheGapsBetweenThemDoNotCount) {
   CoreShare share(1);
+  // The same stretches measured here, so that what the host's other guests
+  // take of the core (a busy machine) does not decide the test.
+  double cpu = 0, wall = 0;
   for (int k = 0; k < 3; ++k) {
+    const std::clock_t c0 = std::clock();
+    const auto t0 = std::chrono::steady_clock::now();
     share.start();
     spin(0.05);
     share.stop();
+    cpu += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::this_thread::sleep_for(std::chrono::milliseconds(50));  // not stepping: not counted
   }
-  EXPECT_NEAR(share.wall_seconds(), 0.15, 0.03);
-  EXPECT_GT(share.share(), 0.6);
+  EXPECT_NEAR(share.wall_seconds(), wall, 0.01);
+  EXPECT_LT(share.wall_seconds(), 0.2);  // the three gaps (0.15 s) are not in it
+  EXPECT_NEAR(share.share(), cpu / wall, 0.1);
 }
 
 TEST(CoreShare, JudgedWithACoreForEachSpinningThread) {

@@ -69,6 +69,39 @@ TEST(Determinism, AdvanceInCallsOfManyStepsIsBitwiseStepByStep) {
   }
 }
 
+// A bed large enough for the pair phase's plan to hand the threads runs of
+// several blocks (phase_plan.hpp), its beads pressed together so that every
+// bead has contacts from the first step.
+ParticleStore pressed_bed(int threads, std::size_t* longest_run) {
+  omp_set_num_threads(threads);
+  Material mat = test::table1_material();
+  const Vec3 lo{0, 0, 0}, hi{0.1, 0.1, 0.1};
+  Model model = test::model_with(mat, lo, hi);
+  test::add_box(model, lo, hi, 0.9, 0.3);
+  model.build_contact_laws();
+  State state;
+  LatticeSpec lattice{{0.001, 0.001, 0.001}, {0.099, 0.099, 0.099}, 1.49e-3, 0.02e-3, 0, 5};
+  add_particles(state.particles, model.materials, 0, lattice_positions(lattice));
+  initialize(model, state);
+  advance(model, state, 5);
+  EXPECT_GT(state.diagnostics.contacts, 2 * state.particles.size());
+  *longest_run = 0;
+  const std::vector<std::uint32_t>& runs = state.neighbors.run_start;
+  for (std::size_t u = 0; u + 1 < runs.size(); ++u) *longest_run = std::max<std::size_t>(*longest_run, runs[u + 1] - runs[u]);
+  return state.particles;
+}
+
+TEST(Determinism, ALargeBedPlannedInRunsOfBlocksIsBitwiseTheSameOnOneAndTwoThreads) {
+  const int saved = omp_get_max_threads();
+  std::size_t run_one = 0, run_two = 0;
+  const ParticleStore one = pressed_bed(1, &run_one);
+  const ParticleStore two = pressed_bed(2, &run_two);
+  omp_set_num_threads(saved);
+  ASSERT_GE(run_one, 2u) << "the plan keeps single blocks: the test does not reach the runs";
+  EXPECT_EQ(run_two, run_one);
+  EXPECT_TRUE(test::same_bits(one, two));
+}
+
 // A bed dropped onto the floor with a speed limit it soon exceeds: advance()
 // stops at the same step with the same message as step() by step().
 std::string fault_of(unsigned chunk) {

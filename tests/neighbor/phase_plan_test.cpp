@@ -1,9 +1,11 @@
-// The plan of the pair phase (phase_plan.cpp): blocks of one phase add into
-// disjoint particle blocks, each block waits for exactly the last earlier
-// writer of every particle block it adds into, the first writer of each
-// zeroes it; the searched plan ends no later than block order's (and sooner
-// on a bed, where block order leaves a tail of blocks waiting on one
-// another); and the plan is a function of the rows alone.
+// The plan of the pair phase (phase_plan.cpp): the runs of one phase add into
+// disjoint particle blocks, each run is consecutive blocks, each block waits
+// for exactly the last earlier writer of every particle block it adds into,
+// the first writer of each zeroes it; the searched plan ends no later than
+// block order's (and sooner on a bed, where block order leaves a tail of
+// blocks waiting on one another); a large bed gets runs longer than a block
+// that end within the slack of single blocks' plan; and the plan is a
+// function of the rows alone.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -24,11 +26,10 @@ constexpr double kRadius = 0.75e-3;  // m
 constexpr double kSkin = 0.15e-3;    // m
 
 // A jittered cubic lattice of touching beads, in Morton order as a run sorts
-// it: 64 000 beads, 32 blocks.
-NeighborList bed_list() {
+// it: 64 000 beads, 32 blocks (side 40), or 262 144 beads, 128 blocks (64).
+NeighborList bed_list(int kSide = 40) {
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> jitter(-0.05e-3, 0.05e-3);
-  constexpr int kSide = 40;
   const double spacing = 2 * kRadius - 0.01e-3;
   std::vector<Vec3> x;
   for (int k = 0; k < kSide; ++k)
@@ -37,7 +38,8 @@ NeighborList bed_list() {
         x.push_back({1e-3 + i * spacing + jitter(rng), 1e-3 + j * spacing + jitter(rng),
                      1e-3 + k * spacing + jitter(rng)});
   CellGrid grid;
-  grid.configure({0, 0, 0}, {0.064, 0.064, 0.064}, 2 * kRadius + kSkin);
+  const double extent = 0.064 * kSide / 40;
+  grid.configure({0, 0, 0}, {extent, extent, extent}, 2 * kRadius + kSkin);
   grid.assign(x);
   std::vector<Vec3> sorted;
   for (std::uint32_t i : grid.morton_order()) sorted.push_back(x[i]);
@@ -66,11 +68,27 @@ void expect_valid_plan(const NeighborList& list) {
   std::sort(taken.begin(), taken.end());
   ASSERT_EQ(taken.size(), blocks);
   for (std::size_t b = 0; b < blocks; ++b) ASSERT_EQ(taken[b], b) << "every block once";
+  // Runs: consecutive blocks ascending, covering the positions; phases made of whole runs.
+  const std::vector<std::uint32_t>& runs = list.run_start;
+  ASSERT_GE(runs.size(), 2u);
+  ASSERT_EQ(runs.front(), 0u);
+  ASSERT_EQ(runs.back(), blocks);
+  std::set<std::uint32_t> run_edges(runs.begin(), runs.end());
+  for (std::size_t u = 0; u + 1 < runs.size(); ++u) {
+    ASSERT_LT(runs[u], runs[u + 1]);
+    for (std::uint32_t k = runs[u] + 1; k < runs[u + 1]; ++k)
+      EXPECT_EQ(list.phase_blocks[k], list.phase_blocks[k - 1] + 1) << "run " << u << " is consecutive blocks";
+  }
+  for (std::uint32_t edge : list.phase_start) EXPECT_TRUE(run_edges.count(edge)) << "a phase ends inside a run";
   for (std::size_t p = 0; p < list.phase_count(); ++p) {
     std::set<std::uint32_t> seen;
-    for (std::uint32_t k = list.phase_start[p]; k < list.phase_start[p + 1]; ++k)
-      for (std::uint32_t t : writes[list.phase_blocks[k]])
-        EXPECT_TRUE(seen.insert(t).second) << "phase " << p << ": two blocks add into block " << t;
+    for (std::size_t u = 0; u + 1 < runs.size(); ++u) {
+      if (runs[u] < list.phase_start[p] || runs[u] >= list.phase_start[p + 1]) continue;
+      std::set<std::uint32_t> of_run;
+      for (std::uint32_t k = runs[u]; k < runs[u + 1]; ++k) of_run.insert(writes[list.phase_blocks[k]].begin(), writes[list.phase_blocks[k]].end());
+      for (std::uint32_t t : of_run)
+        EXPECT_TRUE(seen.insert(t).second) << "phase " << p << ": two runs add into block " << t;
+    }
   }
   std::vector<std::uint32_t> last(blocks, kNoRow);
   for (std::size_t k = 0; k < blocks; ++k) {
@@ -97,14 +115,40 @@ TEST(PhasePlan, PhasesAddIntoDisjointBlocksAndEachBlockWaitsForThePreviousWriter
   NeighborList list = bed_list();
   ASSERT_EQ(reduce_block_count(list.row_count()), 32u);
   expect_valid_plan(list);
-  plan_phases(list, 1);  // block order alone
+  plan_phases(list, 1, 1);  // block order alone
   expect_valid_plan(list);
+}
+
+std::size_t longest_run(const NeighborList& list) {
+  std::size_t longest = 0;
+  for (std::size_t u = 0; u + 1 < list.run_start.size(); ++u)
+    longest = std::max<std::size_t>(longest, list.run_start[u + 1] - list.run_start[u]);
+  return longest;
+}
+
+TEST(PhasePlan, ALargeBedIsPlannedInRunsOfBlocksThatEndWithinTheSlackOfSingleBlocks) {
+  NeighborList list = bed_list(64);
+  ASSERT_EQ(reduce_block_count(list.row_count()), 128u);
+  expect_valid_plan(list);
+  const std::size_t run = longest_run(list);
+  const double in_runs[2] = {planned_makespan(list, 2), planned_makespan(list, 4)};
+  plan_phases(list, kPlanTrials, 1);
+  expect_valid_plan(list);
+  EXPECT_EQ(longest_run(list), 1u);
+  const double single[2] = {planned_makespan(list, 2), planned_makespan(list, 4)};
+  std::printf("runs of %zu: planned makespan %.3f / %.3f on 2 / 4 workers, single blocks %.3f / %.3f\n", run,
+              in_runs[0], in_runs[1], single[0], single[1]);
+  EXPECT_GE(run, 2u);
+  for (int w = 0; w < 2; ++w) EXPECT_LE(in_runs[w], single[w] + 0.04);
+  // A small list keeps single blocks (too few runs to share out).
+  NeighborList small = bed_list();
+  EXPECT_EQ(longest_run(small), 1u);
 }
 
 TEST(PhasePlan, TheSearchedPlanEndsSoonerThanBlockOrderOnABed) {
   NeighborList list = bed_list();
   const double searched = planned_makespan(list, 2);
-  plan_phases(list, 1);
+  plan_phases(list, 1, 1);
   const double block_order = planned_makespan(list, 2);
   // The bed's blocks at the end of the curve wait on one another in block
   // order (on the 10⁵-bead reference bed: 1.100 against 1.019).
@@ -116,7 +160,8 @@ TEST(PhasePlan, TheSearchedPlanEndsSoonerThanBlockOrderOnABed) {
 
 TEST(PhasePlan, ThePlanIsAFunctionOfTheRowsAloneOnAnyThreadCount) {
   NeighborList list = bed_list();
-  const std::vector<std::uint32_t> blocks = list.phase_blocks, after = list.after, firsts = list.firsts;
+  const std::vector<std::uint32_t> blocks = list.phase_blocks, after = list.after, firsts = list.firsts,
+                                   run_start = list.run_start;
   // The same rows laid out afresh, as a checkpoint's read gives them, and
   // planned on one thread.
   std::vector<std::uint32_t> offsets(list.row_count() + 1, 0), partner;
@@ -134,6 +179,7 @@ TEST(PhasePlan, ThePlanIsAFunctionOfTheRowsAloneOnAnyThreadCount) {
   set_rows(offsets, partner, springs, again);
   omp_set_num_threads(threads);
   EXPECT_EQ(again.phase_blocks, blocks);
+  EXPECT_EQ(again.run_start, run_start);
   EXPECT_EQ(again.after, after);
   EXPECT_EQ(again.firsts, firsts);
 }

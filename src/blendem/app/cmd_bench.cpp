@@ -163,8 +163,12 @@ int bench_command(const BenchOptions& options) {
     fewest = k == 0 ? blocks : std::min(fewest, blocks);
     most = std::max(most, blocks);
   }
-  std::printf("  pair phases           %zu for %zu blocks of %zu rows (%zu to %zu blocks a phase)\n",
-              state.neighbors.phase_count(), reduce_block_count(state.particles.size()), kReduceBlock, fewest, most);
+  std::size_t longest_run = 0;  // blocks a thread takes in a row (phase_plan.hpp)
+  for (std::size_t u = 0; u + 1 < state.neighbors.run_start.size(); ++u)
+    longest_run = std::max<std::size_t>(longest_run, state.neighbors.run_start[u + 1] - state.neighbors.run_start[u]);
+  std::printf("  pair phases           %zu for %zu blocks of %zu rows (%zu to %zu blocks a phase, in runs of %zu)\n",
+              state.neighbors.phase_count(), reduce_block_count(state.particles.size()), kReduceBlock, fewest, most,
+              longest_run);
   nlohmann::json out = {{"version", kVersion},
                         {"particles", state.particles.size()},
                         {"steps", options.steps},

@@ -161,14 +161,15 @@ void pair_forces_of_block(const PairSliceIn& in, std::size_t slices, std::size_t
 
 // Sets force and torque to the particle–particle forces (each particle block
 // is zeroed by the first block that adds into it). The list holds each pair
-// once, from the lower index, and orders the blocks in phases whose blocks add
-// into disjoint particles (plan_phases). The threads take the blocks in
-// that order, waiting only until the blocks each depends on (the previous
-// writer of each particle block it adds into) are done; no deadlock, since
-// blocks are claimed in order: the earliest unfinished block's thread is at
-// it and all it waits for comes earlier. Every particle block takes its
-// writers in phase order, so the order of the sums into each particle is fixed
-// by the list alone, the same on any thread count.
+// once, from the lower index, and orders the blocks in phases whose runs of
+// consecutive blocks add into disjoint particles (plan_phases). The threads
+// claim the runs in that order and take each run's blocks in turn, waiting
+// only until the blocks each depends on (the previous writer of each particle
+// block it adds into) are done; no deadlock, since runs are claimed in order:
+// the earliest unfinished block's thread is at it (the blocks before it in its
+// run are done) and all it waits for comes earlier. Every particle block takes
+// its writers in phase order, so the order of the sums into each particle is
+// fixed by the list alone, the same on any thread count.
 void pair_forces(const Model& model, State& state) {
   ParticleStore& p = state.particles;
   PairSliceIn in;
@@ -184,21 +185,22 @@ void pair_forces(const Model& model, State& state) {
   const bool vectorised = load_slice_laws(in) && pair_slice_vectorised();
   const NeighborList& list = state.neighbors;
   const std::size_t slices = list.slice_count();
-  const std::size_t count = list.phase_blocks.size();
+  const std::size_t runs = list.run_start.empty() ? 0 : list.run_start.size() - 1;
   // Done flags by evaluation number: no pass to clear them.
   if (state.pair_block_done.size() != state.block_diagnostics.size() || ++state.pair_evaluations == 0)
     state.pair_block_done.assign(state.block_diagnostics.size(), 0), state.pair_evaluations = 1;
   const std::uint32_t now = state.pair_evaluations;
   std::uint32_t* done = state.pair_block_done.data();
-  // The threads claim the blocks one by one in phase order: the next block
-  // is most often of the same phase as those being evaluated, so it seldom
+  // The threads claim the runs one by one in phase order: the next run is
+  // most often of the same phase as those being evaluated, so it seldom
   // waits. (Each thread taking a fixed run of the blocks, as the other
   // phases' static loops share them out, kept the threads waiting three to
   // ten times longer: BENCHMARKS.md, session 12.)
   std::atomic<std::size_t> next{0};
 #pragma omp parallel
   {
-    for (std::size_t k; (k = next.fetch_add(1, std::memory_order_relaxed)) < count;) {
+    for (std::size_t u; (u = next.fetch_add(1, std::memory_order_relaxed)) < runs;)
+      for (std::size_t k = list.run_start[u]; k < list.run_start[u + 1]; ++k) {
       for (std::uint32_t e = list.after_start[k]; e < list.after_start[k + 1]; ++e) {
         const std::atomic_ref<std::uint32_t> flag(done[list.after[e]]);
         for (unsigned spins = 0; flag.load(std::memory_order_acquire) != now; ++spins)

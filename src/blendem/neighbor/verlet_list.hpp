@@ -92,6 +92,10 @@ struct NeighborList {
   // which it zeroes before it starts, in firsts[firsts_start[k] .. [k + 1]).
   std::vector<std::uint32_t> firsts_start;
   std::vector<std::uint32_t> firsts;
+  // The runs of phase_blocks that one thread takes whole, in order: the
+  // positions run_start[u] .. [u + 1] (consecutive blocks; one block a run
+  // on small lists).
+  std::vector<std::uint32_t> run_start;
   // Scratch of build_neighbor_list, kept from build to build so that no build
   // allocates it afresh: the rows its search found.
   std::vector<std::uint32_t> found;
