@@ -87,7 +87,8 @@ ParticleStore pressed_bed(int threads, std::size_t* longest_run) {
   EXPECT_GT(state.diagnostics.contacts, 2 * state.particles.size());
   *longest_run = 0;
   const std::vector<std::uint32_t>& runs = state.neighbors.run_start;
-  for (std::size_t u = 0; u + 1 < runs.size(); ++u) *longest_run = std::max<std::size_t>(*longest_run, runs[u + 1] - runs[u]);
+  for (std::size_t u = 0; u + 1 < runs.size(); ++u)
+    *longest_run = std::max<std::size_t>(*longest_run, runs[u + 1] - runs[u]);
   return state.particles;
 }
 

@@ -85,7 +85,8 @@ void expect_valid_plan(const NeighborList& list) {
     for (std::size_t u = 0; u + 1 < runs.size(); ++u) {
       if (runs[u] < list.phase_start[p] || runs[u] >= list.phase_start[p + 1]) continue;
       std::set<std::uint32_t> of_run;
-      for (std::uint32_t k = runs[u]; k < runs[u + 1]; ++k) of_run.insert(writes[list.phase_blocks[k]].begin(), writes[list.phase_blocks[k]].end());
+      for (std::uint32_t k = runs[u]; k < runs[u + 1]; ++k)
+        of_run.insert(writes[list.phase_blocks[k]].begin(), writes[list.phase_blocks[k]].end());
       for (std::uint32_t t : of_run)
         EXPECT_TRUE(seen.insert(t).second) << "phase " << p << ": two runs add into block " << t;
     }

@@ -199,22 +199,23 @@ void pair_forces(const Model& model, State& state) {
   std::atomic<std::size_t> next{0};
 #pragma omp parallel
   {
-    for (std::size_t u; (u = next.fetch_add(1, std::memory_order_relaxed)) < runs;)
+    for (std::size_t u; (u = next.fetch_add(1, std::memory_order_relaxed)) < runs;) {
       for (std::size_t k = list.run_start[u]; k < list.run_start[u + 1]; ++k) {
-      for (std::uint32_t e = list.after_start[k]; e < list.after_start[k + 1]; ++e) {
-        const std::atomic_ref<std::uint32_t> flag(done[list.after[e]]);
-        for (unsigned spins = 0; flag.load(std::memory_order_acquire) != now; ++spins)
-          if (spins > 64) std::this_thread::yield();
+        for (std::uint32_t e = list.after_start[k]; e < list.after_start[k + 1]; ++e) {
+          const std::atomic_ref<std::uint32_t> flag(done[list.after[e]]);
+          for (unsigned spins = 0; flag.load(std::memory_order_acquire) != now; ++spins)
+            if (spins > 64) std::this_thread::yield();
+        }
+        for (std::uint32_t e = list.firsts_start[k]; e < list.firsts_start[k + 1]; ++e) {
+          const std::size_t first = list.firsts[e] * kReduceBlock, end = std::min(p.size(), first + kReduceBlock);
+          for (std::size_t i = first; i < end; ++i) p.force[i] = p.torque[i] = Vec3{};
+        }
+        const std::uint32_t b = list.phase_blocks[k];
+        BlockDiagnostics& diag = state.block_diagnostics[b];
+        diag = BlockDiagnostics{};
+        pair_forces_of_block(in, slices, b, vectorised, diag);
+        std::atomic_ref<std::uint32_t>(done[b]).store(now, std::memory_order_release);
       }
-      for (std::uint32_t e = list.firsts_start[k]; e < list.firsts_start[k + 1]; ++e) {
-        const std::size_t first = list.firsts[e] * kReduceBlock, end = std::min(p.size(), first + kReduceBlock);
-        for (std::size_t i = first; i < end; ++i) p.force[i] = p.torque[i] = Vec3{};
-      }
-      const std::uint32_t b = list.phase_blocks[k];
-      BlockDiagnostics& diag = state.block_diagnostics[b];
-      diag = BlockDiagnostics{};
-      pair_forces_of_block(in, slices, b, vectorised, diag);
-      std::atomic_ref<std::uint32_t>(done[b]).store(now, std::memory_order_release);
     }
   }
 }

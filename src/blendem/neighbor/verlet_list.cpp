@@ -180,7 +180,8 @@ std::size_t NeighborList::bytes() const {
   return capacity_bytes(row_length) + capacity_bytes(row_lane) + capacity_bytes(lane_row) +
          capacity_bytes(slice_start) + capacity_bytes(neighbors) + capacity_bytes(springs) +
          capacity_bytes(built_at) + capacity_bytes(phase_start) + capacity_bytes(phase_blocks) +
-         capacity_bytes(after_start) + capacity_bytes(after) + capacity_bytes(firsts_start) + capacity_bytes(firsts) + capacity_bytes(run_start) +
+         capacity_bytes(after_start) + capacity_bytes(after) + capacity_bytes(firsts_start) + capacity_bytes(firsts) +
+         capacity_bytes(run_start) +
          capacity_bytes(found) + capacity_bytes(touch_width) + capacity_bytes(row_touching);
 }
 
