@@ -12,14 +12,14 @@ namespace blendem {
 namespace {
 
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-constexpr int kColours = 64;
+constexpr int kColours = 64;  // a run that finds none free gets a phase of its own after them
 // The run lengths tried, in blocks; a run length is tried only on lists of at
 // least kRunsAtLeast runs of it.
 constexpr std::size_t kPlanRuns[] = {1, 2, 4, 8, kPlanRunMax};
 constexpr std::size_t kRunsAtLeast = 16;
 // How much longer (in units of the ideal) a plan of longer runs may take on
 // two and on four workers than the best of single blocks, for its cache.
-constexpr double kRunSlack = 0.04;  // a block that finds none free gets a phase of its own after them
+constexpr double kRunSlack = 0.04;
 
 // What the plan needs of the list: per block, the particle blocks it adds
 // into (its own first, then its partners' blocks ascending, each once) and
