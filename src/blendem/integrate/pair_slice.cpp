@@ -83,11 +83,12 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
     const std::uint32_t row = in.list.lane_row[slice * L + l];
     const std::uint32_t i = row != kNoRow ? row : in.list.lane_row[slice * L];
     own[l] = static_cast<std::int32_t>(i);
-    Ri_[l] = radius[i];
+    // With one radius, or the nominal masses, the rows' own are not read.
+    if constexpr (!kUniform) Ri_[l] = radius[i];
     xi_[l] = pos[3 * i], yi_[l] = pos[3 * i + 1], zi_[l] = pos[3 * i + 2];
     vxi_[l] = vel[3 * i], vyi_[l] = vel[3 * i + 1], vzi_[l] = vel[3 * i + 2];
     wxi_[l] = spin[3 * i], wyi_[l] = spin[3 * i + 1], wzi_[l] = spin[3 * i + 2];
-    mi_[l] = inv_mass[i];
+    if constexpr (!kNominal) mi_[l] = inv_mass[i];
   }
   // Zeroed in vector stores: as initialisers or as a loop that GCC turns into
   // memset, they became seven `rep stos` a slice, 3% of the pair phase
@@ -113,7 +114,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       for (std::uint32_t l = 0; l < L; ++l) {
         const std::int32_t i = own[l], j = static_cast<std::int32_t>(partners[l]);
         const std::int32_t j3 = 3 * j;
-        const double reach = Ri_[l] + (kUniform ? R_all : radius[j]);
+        const double reach = (kUniform ? R_all : Ri_[l]) + (kUniform ? R_all : radius[j]);
         const double dx = xi_[l] - pos[j3], dy = yi_[l] - pos[j3 + 1], dz = zi_[l] - pos[j3 + 2];
         const double dist2 = dx * dx + dy * dy + dz * dz;
         const bool touching = (dist2 < reach * reach) & (j != i);
@@ -128,7 +129,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       // than 2³¹ slots long before).
       const std::int32_t i = own[l], j = static_cast<std::int32_t>(partners[l]);
       const std::int32_t j3 = 3 * j;
-      const double Ri = Ri_[l], Rj = kUniform ? R_all : radius[j];
+      const double Ri = kUniform ? R_all : Ri_[l], Rj = kUniform ? R_all : radius[j];
       const double dx = xi_[l] - pos[j3], dy = yi_[l] - pos[j3 + 1], dz = zi_[l] - pos[j3 + 2];
       const double reach = Ri + Rj;
       const double dist2 = dx * dx + dy * dy + dz * dz;
