@@ -66,12 +66,18 @@ struct CellCandidates {
 };
 
 // Fills `c` for cell `cell`; false when the candidates do not fit (the caller
-// then visits them particle by particle).
+// then visits them particle by particle). A candidate at or below the cell's
+// lowest index is in none of its particles' rows (each pair is listed from its
+// lower index), so it is not copied: about half of them, in the array order
+// of the Morton curve. The rows are the same.
 bool gather_candidates(const CellGrid& grid, std::size_t cell, std::span<const Vec3> positions,
                        std::span<const double> radius, CellCandidates& c) {
   const int cx = static_cast<int>(cell % grid.nx), cy = static_cast<int>(cell / grid.nx % grid.ny),
             cz = static_cast<int>(cell / (static_cast<std::size_t>(grid.nx) * grid.ny));
   const int x0 = std::max(0, cx - 1), x1 = std::min(grid.nx - 1, cx + 1);
+  std::uint32_t lowest = kNoRow;
+  for (std::uint32_t k = grid.cell_start[cell]; k < grid.cell_start[cell + 1]; ++k)
+    lowest = std::min(lowest, grid.particles[k]);
   c.count = 0;
   for (int z = std::max(0, cz - 1); z <= std::min(grid.nz - 1, cz + 1); ++z)
     for (int y = std::max(0, cy - 1); y <= std::min(grid.ny - 1, cy + 1); ++y) {
@@ -80,6 +86,7 @@ bool gather_candidates(const CellGrid& grid, std::size_t cell, std::span<const V
       if (c.count + (end - begin) > CellCandidates::kMax) return false;
       for (std::uint32_t k = begin; k < end; ++k) {
         const std::uint32_t j = grid.particles[k];
+        if (j <= lowest) continue;
         c.index[c.count] = j;
         c.x[c.count] = positions[j].x, c.y[c.count] = positions[j].y, c.z[c.count] = positions[j].z;
         c.r[c.count] = radius[j];
