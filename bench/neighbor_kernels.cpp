@@ -40,9 +40,9 @@ Bed dense_bed(std::size_t n) {
 
 void BM_NeighborListBuild(benchmark::State& state) {
   Bed bed = dense_bed(static_cast<std::size_t>(state.range(0)));
-  // In the grid's order, as a run keeps it by re-sorting.
+  // Cell by cell along the Morton curve, as a run keeps it by re-sorting.
   bed.grid.assign(bed.particles.position);
-  const std::vector<std::uint32_t> order = bed.grid.particles;
+  const std::vector<std::uint32_t> order = bed.grid.morton_order();
   bed.particles.apply_permutation(order);
   bed.grid.assign(bed.particles.position);
   NeighborList list;
@@ -59,7 +59,7 @@ void BM_Resort(benchmark::State& state) {
   Bed bed = dense_bed(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) {
     bed.grid.assign(bed.particles.position);
-    const std::vector<std::uint32_t> order = bed.grid.particles;
+    const std::vector<std::uint32_t> order = bed.grid.morton_order();  // what a run's re-sort does
     bed.particles.apply_permutation(order);
     state.PauseTiming();
     // Shuffle back so that every iteration sorts the same disorder.
