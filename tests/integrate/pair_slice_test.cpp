@@ -278,24 +278,62 @@ TEST(PairSlice, ColumnsSkippedPastTheTouchWidthChangeNoBit) {
   PairSliceIn every_in = in, skipping_in = in;
   every_in.particles = view_of(every_particles), every_in.list = every.view();
   skipping_in.particles = view_of(skipping_particles), skipping_in.list = skipping.view();
-  SliceSums a, b;
-  for (std::uint32_t sl = 0; sl < skipping.slice_count(); ++sl) {
-    evaluate_pair_slice(every_in, sl, a);
-    evaluate_pair_slice(skipping_in, sl, b);
-    for (std::uint32_t l = 0; l < kSliceRows; ++l) {
-      EXPECT_TRUE(same_bits(Vec3{a.fx[l], a.fy[l], a.fz[l]}, Vec3{b.fx[l], b.fy[l], b.fz[l]})) << sl << " " << l;
-      EXPECT_TRUE(same_bits(Vec3{a.tx[l], a.ty[l], a.tz[l]}, Vec3{b.tx[l], b.ty[l], b.tz[l]})) << sl << " " << l;
-      EXPECT_EQ(a.contacts[l], b.contacts[l]);
-      EXPECT_TRUE(same_bits(a.deepest[l], b.deepest[l]));
-      EXPECT_EQ(a.partner[l], b.partner[l]);
+  ASSERT_NE(skipping_in.list.live_width, nullptr);
+  // Every column from a slice's live width on holds zero springs, and, once
+  // the kernel has set it, the width is not below the touch width (set_rows
+  // measured it before the touch widths above were made up).
+  auto expect_live_widths_bound_the_springs = [&](bool kernel_set) {
+    for (std::size_t sl = 0; sl < skipping.slice_count(); ++sl) {
+      if (kernel_set) {
+        EXPECT_GE(skipping.live_width[sl], skipping.touch_width[sl]) << sl;
+      }
+      for (std::uint32_t e = skipping.slice_start[sl] + skipping.live_width[sl] * kSliceRows;
+           e < skipping.slice_start[sl + 1]; ++e)
+        EXPECT_EQ(norm2(skipping.spring(e)), 0.0) << "slice " << sl << " slot " << e;
     }
+  };
+  expect_live_widths_bound_the_springs(false);
+  // Two steps, the beads moved between them, so that the second step's
+  // columns past the (now tight) live widths see new contacts too.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::size_t touched_past_live = 0;
+  for (int step = 0; step < 2; ++step) {
+    SliceSums a, b;
+    for (std::uint32_t sl = 0; sl < skipping.slice_count(); ++sl) {
+      evaluate_pair_slice(every_in, sl, a);
+      evaluate_pair_slice(skipping_in, sl, b);
+      for (std::uint32_t l = 0; l < kSliceRows; ++l) {
+        EXPECT_TRUE(same_bits(Vec3{a.fx[l], a.fy[l], a.fz[l]}, Vec3{b.fx[l], b.fy[l], b.fz[l]})) << sl << " " << l;
+        EXPECT_TRUE(same_bits(Vec3{a.tx[l], a.ty[l], a.tz[l]}, Vec3{b.tx[l], b.ty[l], b.tz[l]})) << sl << " " << l;
+        EXPECT_EQ(a.contacts[l], b.contacts[l]);
+        EXPECT_TRUE(same_bits(a.deepest[l], b.deepest[l]));
+        EXPECT_EQ(a.partner[l], b.partner[l]);
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_TRUE(same_bits(every_particles.force[i], skipping_particles.force[i])) << "force " << i;
+      EXPECT_TRUE(same_bits(every_particles.torque[i], skipping_particles.torque[i])) << "torque " << i;
+    }
+    for (std::size_t k = 0; k < every.springs.size(); ++k)
+      EXPECT_TRUE(same_bits(every.springs[k], skipping.springs[k])) << "spring value " << k;
+    expect_live_widths_bound_the_springs(true);
+    if (step == 1) break;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 shift{2e-4 * u(rng), 2e-4 * u(rng), 2e-4 * u(rng)};
+      every_particles.position[i] += shift, skipping_particles.position[i] += shift;
+    }
+    for (std::size_t sl = 0; sl < skipping.slice_count(); ++sl)
+      for (std::uint32_t e = skipping.slice_start[sl] + skipping.live_width[sl] * kSliceRows;
+           e < skipping.slice_start[sl + 1]; ++e) {
+        const std::uint32_t r = skipping.lane_row[sl * kSliceRows + (e - skipping.slice_start[sl]) % kSliceRows];
+        const std::uint32_t j = skipping.neighbors[e];
+        const double reach = p.radius[r == kNoRow ? j : r] + p.radius[j];
+        touched_past_live += r != kNoRow && j != r &&
+                             norm2(skipping_particles.position[r] - skipping_particles.position[j]) < reach * reach;
+      }
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    EXPECT_TRUE(same_bits(every_particles.force[i], skipping_particles.force[i])) << "force " << i;
-    EXPECT_TRUE(same_bits(every_particles.torque[i], skipping_particles.torque[i])) << "torque " << i;
-  }
-  for (std::size_t k = 0; k < every.springs.size(); ++k)
-    EXPECT_TRUE(same_bits(every.springs[k], skipping.springs[k])) << "spring value " << k;
+  EXPECT_GE(touched_past_live, 1u);  // a new contact past the live width was found by its touch alone
 }
 
 TEST(PairSlice, MoreMaterialsThanTheSlicesTakeFallsBack) {

@@ -1,6 +1,7 @@
 #include "blendem/integrate/pair_slice.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 
@@ -102,6 +103,11 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
   const std::size_t base = in.list.slice_start[slice];
   const std::uint32_t width = static_cast<std::uint32_t>((in.list.slice_start[slice + 1] - base) / L);
   const std::uint32_t touch_width = in.list.touch_width ? in.list.touch_width[slice] : width;
+  // Columns from live_width on hold zero springs (ListView): their test
+  // reads the partners' positions alone. After the slice, one past its last
+  // column with a touching pair, at least the touch width.
+  const std::uint32_t live_width = in.list.live_width ? in.list.live_width[slice] : width;
+  std::uint32_t live_after = touch_width;
   for (std::uint32_t k = 0; k < width; ++k) {
     const std::uint32_t* __restrict partners = in.list.neighbors + base + k * L;
     double* __restrict spring = in.list.springs + 3 * (base + k * L);
@@ -109,19 +115,23 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
     // while they are still apart with zero springs, evaluating it would add
     // ±0 everywhere and store +0 over +0, so it is skipped: the same bits.
     if (k >= touch_width) {
-      std::uint64_t live = 0;
-#pragma omp simd reduction(| : live)
+      std::uint64_t touch = 0, held = 0;
+#pragma omp simd reduction(| : touch)
       for (std::uint32_t l = 0; l < L; ++l) {
         const std::int32_t i = own[l], j = static_cast<std::int32_t>(partners[l]);
         const std::int32_t j3 = 3 * j;
         const double reach = (kUniform ? R_all : Ri_[l]) + (kUniform ? R_all : radius[j]);
         const double dx = xi_[l] - pos[j3], dy = yi_[l] - pos[j3 + 1], dz = zi_[l] - pos[j3 + 2];
         const double dist2 = dx * dx + dy * dy + dz * dz;
-        const bool touching = (dist2 < reach * reach) & (j != i);
-        live |= static_cast<std::uint64_t>(touching) | std::bit_cast<std::uint64_t>(spring[l]) |
-                std::bit_cast<std::uint64_t>(spring[L + l]) | std::bit_cast<std::uint64_t>(spring[2 * L + l]);
+        touch |= static_cast<std::uint64_t>((dist2 < reach * reach) & (j != i));
       }
-      if (live == 0) continue;
+      if (k < live_width) {
+#pragma omp simd reduction(| : held)
+        for (std::uint32_t v = 0; v < 3 * L; ++v) held |= std::bit_cast<std::uint64_t>(spring[v]);
+      }
+      if ((touch | held) == 0) continue;
+      // Evaluated, the column keeps a spring only where a pair touches.
+      if (touch != 0) live_after = k + 1;
     }
 #pragma omp simd
     for (std::uint32_t l = 0; l < L; ++l) {
@@ -242,6 +252,9 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
     out.deepest[l] = kUniform ? deepest[l] / (2.0 * R_all) : deepest[l];
     out.contacts[l] = contacts[l], out.partner[l] = partner[l];
   }
+  // Atomic: the slices ahead are prefetched by their width (step.cpp), from
+  // whichever thread is before them.
+  if (in.list.live_width) std::atomic_ref(in.list.live_width[slice]).store(live_after, std::memory_order_relaxed);
 }
 
 }  // namespace
@@ -259,12 +272,15 @@ void evaluate_pair_slice_scalar(const PairSliceIn& in, std::uint32_t slice, Slic
   const std::size_t base = in.list.slice_start[slice];
   const std::uint32_t width = static_cast<std::uint32_t>((in.list.slice_start[slice + 1] - base) / L);
   PairContact c[L];
+  // The live width as the vector kernel keeps it (ListView).
+  std::uint32_t live_after = in.list.touch_width ? in.list.touch_width[slice] : 0;
   for (std::uint32_t k = 0; k < width; ++k) {
     const std::uint32_t* partners = in.list.neighbors + base + k * L;
     for (std::uint32_t l = 0; l < L; ++l) {
       c[l] = pair_contact_of(own[l], partners[l], base + k * L + l, p, in.list, in.laws, in.type_count,
                              in.particle_damping_mass, in.nominal_masses, in.dt);
       if (!c[l].touching) continue;
+      live_after = std::max(live_after, k + 1);
       out.fx[l] += c[l].force.x, out.fy[l] += c[l].force.y, out.fz[l] += c[l].force.z;
       out.tx[l] += c[l].torque.x, out.ty[l] += c[l].torque.y, out.tz[l] += c[l].torque.z;
       ++out.contacts[l];
@@ -276,6 +292,7 @@ void evaluate_pair_slice_scalar(const PairSliceIn& in, std::uint32_t slice, Slic
       p.torque[partners[l]] += c[l].partner_torque;
     }
   }
+  if (in.list.live_width) std::atomic_ref(in.list.live_width[slice]).store(live_after, std::memory_order_relaxed);
 }
 
 BLENDEM_SIMD_CLONES

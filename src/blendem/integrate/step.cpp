@@ -120,8 +120,15 @@ void prefetch_partners(const PairSliceIn& in, std::size_t s, std::size_t slices)
   if (s + kListAhead < slices)
     for (std::uint32_t e = in.list.slice_start[s + kListAhead]; e < in.list.slice_start[s + kListAhead + 1]; e += 16)
       prefetch(in.list.neighbors + e);
-  // The slice's springs, which the kernel reads and writes.
-  for (std::size_t e = 3 * std::size_t{first}; e < 3 * std::size_t{end}; e += 8) prefetch<true>(in.list.springs + e);
+  // The slice's springs, which the kernel reads and writes, up to its live
+  // width: past it the kernel reads them only for a new contact. The slice
+  // may be another thread's, at it now (a stale width only misses a line).
+  const std::uint32_t live_end =
+      in.list.live_width
+          ? std::min(end, first + std::atomic_ref(in.list.live_width[s]).load(std::memory_order_relaxed) * kSliceRows)
+          : end;
+  for (std::size_t e = 3 * std::size_t{first}; e < 3 * std::size_t{live_end}; e += 8)
+    prefetch<true>(in.list.springs + e);
   // Past the touch width only the positions are read, while the pairs stay apart.
   const std::uint32_t touching_end =
       in.list.touch_width ? std::min(end, first + in.list.touch_width[s] * kSliceRows) : end;

@@ -189,7 +189,7 @@ std::size_t NeighborList::bytes() const {
          capacity_bytes(built_at) + capacity_bytes(phase_start) + capacity_bytes(phase_blocks) +
          capacity_bytes(after_start) + capacity_bytes(after) + capacity_bytes(firsts_start) + capacity_bytes(firsts) +
          capacity_bytes(run_start) +
-         capacity_bytes(found) + capacity_bytes(touch_width) + capacity_bytes(row_touching);
+         capacity_bytes(found) + capacity_bytes(touch_width) + capacity_bytes(live_width) + capacity_bytes(row_touching);
 }
 
 std::size_t SpringCarry::bytes() const {
@@ -322,6 +322,29 @@ void measure_touch_width(NeighborList& list) {
   }
 }
 
+// Each slice's live width: one past its last column that holds a non-zero
+// spring, at least its touch width (0 without one).
+void measure_live_width(NeighborList& list) {
+  const std::size_t slices = list.slice_count();
+  const bool touch = list.touch_width.size() == slices;
+  list.live_width.resize(slices);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t s = 0; s < static_cast<std::ptrdiff_t>(slices); ++s) {
+    const std::uint32_t first = list.slice_start[s];
+    const std::uint32_t width = (list.slice_start[s + 1] - first) / kSliceRows;
+    const std::uint32_t floor = touch ? std::min(list.touch_width[s], width) : 0;
+    std::uint32_t live = floor;
+    const double* spring = list.springs.data() + 3 * std::size_t{first};
+    for (std::uint32_t k = width; k > floor && live == floor; --k)
+      for (std::uint32_t v = 0; v < 3 * kSliceRows; ++v)
+        if (spring[3 * kSliceRows * (k - 1) + v] != 0) {
+          live = k;
+          break;
+        }
+    list.live_width[s] = live;
+  }
+}
+
 // The spring of a pair's other entry: the two sides compute the same
 // expressions with the normal reversed, so each non-zero component is exactly
 // negated, while a zero comes out of the same operation on both sides with
@@ -377,6 +400,7 @@ void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint3
     list.touch_width.clear();
   else
     measure_touch_width(list);
+  measure_live_width(list);
   plan_phases(list);
 }
 
@@ -532,6 +556,7 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
   }
   pad_tail(list);
   measure_touch_width(list);
+  measure_live_width(list);
   plan_phases(list);
   list.built_at.assign(positions.begin(), positions.end());
 }

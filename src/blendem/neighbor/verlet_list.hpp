@@ -46,6 +46,9 @@ struct ListView {
   // Per slice: its columns from this one on held no touching pair at the
   // build (null: unknown, every column may touch).
   const std::uint32_t* __restrict touch_width;
+  // Per slice: its columns from this one on hold zero springs, a bound that
+  // the kernels keep as they go (null: unknown, every column may hold one).
+  std::uint32_t* __restrict live_width;
 };
 
 BLENDEM_HD inline std::size_t slot_of(const std::uint32_t* row_lane, const std::uint32_t* slice_start,
@@ -76,6 +79,11 @@ struct NeighborList {
   // (each row lists those first), so that the kernel may skip the columns
   // after them that are still apart. Empty when unknown (set_rows).
   std::vector<std::uint32_t> touch_width;
+  // Per slice: its columns from this one on hold zero springs (never less
+  // than its touch width), so that the kernel's test of a column past the
+  // touch width need not read them. The kernels lower and raise it as pairs
+  // open and close; the builds measure it.
+  std::vector<std::uint32_t> live_width;
   std::vector<Vec3> built_at;              // positions when the list was built
   double skin = 0;                         // m
   std::size_t entries = 0;                 // listed pairs, each once (padding not counted)
@@ -112,7 +120,8 @@ struct NeighborList {
   ListView view() {
     return {row_length.data(), row_lane.data(),    lane_row.data(),
             slice_start.data(), neighbors.data(),   springs.data(),
-            touch_width.size() == slice_count() ? touch_width.data() : nullptr};
+            touch_width.size() == slice_count() ? touch_width.data() : nullptr,
+            live_width.size() == slice_count() ? live_width.data() : nullptr};
   }
   std::size_t bytes() const;
 };
