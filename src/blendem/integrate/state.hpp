@@ -110,6 +110,8 @@ struct State {
   // Per block: the pair evaluation that last finished it (pair_forces' hand-over).
   std::vector<std::uint32_t> pair_block_done;
   std::uint32_t pair_evaluations = 0;
+  // Per run of the plan: the pair evaluation that claimed it (pair_forces).
+  std::vector<std::uint32_t> run_claimed;
   std::vector<BodyLoad> block_loads;  // [block * body count + body]
   std::vector<std::uint32_t> block_new_sets;  // wall sets handed out a block, as offsets (blocks + 1)
   // [block * body count + body]: the smallest cull budget of the block's beads
@@ -125,7 +127,7 @@ inline std::size_t state_bytes(const State& s) {
   return s.particles.bytes() + s.neighbors.bytes() + s.spring_carry.bytes() + s.grid.bytes() + held(s.poses) +
          held(s.loads) + held(s.cull_budget) + held(s.cull_angle) + held(s.cull_slack) + held(s.culled_last) +
          held(s.tile_cull_floor) + held(s.tile_culled_last) +
-         held(s.block_diagnostics) + held(s.pair_block_done) + held(s.block_loads) + held(s.block_new_sets) + held(s.block_cull_floor);
+         held(s.block_diagnostics) + held(s.pair_block_done) + held(s.run_claimed) + held(s.block_loads) + held(s.block_new_sets) + held(s.block_cull_floor);
 }
 
 }  // namespace blendem

@@ -1,5 +1,8 @@
 #include "blendem/integrate/step.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <atomic>
 #include <bit>
 #include <chrono>
@@ -79,6 +82,20 @@ double kick_and_drift(const Model& model, State& state) {
 void update_poses(const Model& model, State& state) {
   state.poses.resize(model.bodies.size());
   for (std::size_t b = 0; b < model.bodies.size(); ++b) state.poses[b] = body_pose(model.bodies[b], state.time);
+}
+
+// How far from the earliest unclaimed run pair_forces' threads look for one
+// of their own share of the blocks (2, 3, 4, 6, 8, 16, 64 tried on the
+// 100 000 bed: 4 to 8 best, session 18).
+constexpr std::size_t kClaimWindow = 4;
+
+// The thread that an OpenMP static loop over `blocks` iterations on
+// `threads` threads gives iteration b (libgomp's split: the first
+// blocks % threads threads take one more).
+int static_share(std::size_t b, std::size_t blocks, int threads) {
+  const std::size_t t = static_cast<std::size_t>(threads), chunk = blocks / t, extra = blocks % t;
+  if (b < extra * (chunk + 1)) return static_cast<int>(b / (chunk + 1));
+  return static_cast<int>(extra + (b - extra * (chunk + 1)) / chunk);
 }
 
 // Keeps the deepest contact of the block; of equal ones, the lowest row's (the
@@ -198,15 +215,45 @@ void pair_forces(const Model& model, State& state) {
     state.pair_block_done.assign(state.block_diagnostics.size(), 0), state.pair_evaluations = 1;
   const std::uint32_t now = state.pair_evaluations;
   std::uint32_t* done = state.pair_block_done.data();
-  // The threads claim the runs one by one in phase order: the next run is
-  // most often of the same phase as those being evaluated, so it seldom
-  // waits. (Each thread taking a fixed run of the blocks, as the other
-  // phases' static loops share them out, kept the threads waiting three to
-  // ten times longer: BENCHMARKS.md, session 12.)
-  std::atomic<std::size_t> next{0};
+  // The threads claim the runs one by one near the front of the phase order:
+  // the next run is most often of the same phase as those being evaluated,
+  // so it seldom waits. (Each thread taking a fixed run of the blocks, as the
+  // other phases' static loops share them out, kept the threads waiting three
+  // to ten times longer: BENCHMARKS.md, session 12.) Of the kClaimWindow
+  // earliest unclaimed runs, a thread takes the first that starts in its own
+  // share of those static loops, or else the earliest: so most beads' numbers
+  // are in the cache of the core that integrates them next (session 18: on a
+  // Zen 5 guest the 100 000 bed's integration took longer on two threads
+  // than on one without it). No deadlock: the earliest unclaimed run is in
+  // every window, and the thread of its share, when free, takes it (it has
+  // no earlier one of its own left), as does any thread with none of its own
+  // in the window.
+  const std::size_t blocks = state.block_diagnostics.size();
+  if (state.run_claimed.size() != runs || now == 1) state.run_claimed.assign(runs, 0);
+  std::uint32_t* claimed = state.run_claimed.data();
+  std::atomic<std::size_t> lowest{0};
 #pragma omp parallel
   {
-    for (std::size_t u; (u = next.fetch_add(1, std::memory_order_relaxed)) < runs;) {
+    const int t = omp_get_thread_num(), team = omp_get_num_threads();
+    auto take = [&](std::size_t u) {
+      std::uint32_t was = std::atomic_ref<std::uint32_t>(claimed[u]).load(std::memory_order_relaxed);
+      return was != now &&
+             std::atomic_ref<std::uint32_t>(claimed[u]).compare_exchange_strong(was, now, std::memory_order_relaxed);
+    };
+    for (;;) {
+      std::size_t low = lowest.load(std::memory_order_relaxed);
+      while (low < runs && std::atomic_ref<std::uint32_t>(claimed[low]).load(std::memory_order_relaxed) == now) ++low;
+      if (low >= runs) break;
+      std::size_t u = runs;
+      for (std::size_t v = low; v < std::min(runs, low + kClaimWindow) && u == runs; ++v)
+        if (static_share(list.phase_blocks[list.run_start[v]], blocks, team) == t && take(v)) u = v;
+      for (std::size_t v = low; v < runs && u == runs; ++v)
+        if (take(v)) u = v;
+      if (u == runs) break;
+      // Monotone: a stale lower value only costs the next scan a few steps.
+      for (std::size_t seen = lowest.load(std::memory_order_relaxed);
+           seen < low && !lowest.compare_exchange_weak(seen, low, std::memory_order_relaxed);) {
+      }
       for (std::size_t k = list.run_start[u]; k < list.run_start[u + 1]; ++k) {
         for (std::uint32_t e = list.after_start[k]; e < list.after_start[k + 1]; ++e) {
           const std::atomic_ref<std::uint32_t> flag(done[list.after[e]]);
