@@ -272,7 +272,7 @@ void evaluate_pair_slice_scalar(const PairSliceIn& in, std::uint32_t slice, Slic
   const std::size_t base = in.list.slice_start[slice];
   const std::uint32_t width = static_cast<std::uint32_t>((in.list.slice_start[slice + 1] - base) / L);
   PairContact c[L];
-  // The live width as the vector kernel keeps it (ListView).
+  // The live width (ListView): one past the last column with a touching pair, at least the touch width.
   std::uint32_t live_after = in.list.touch_width ? in.list.touch_width[slice] : 0;
   for (std::uint32_t k = 0; k < width; ++k) {
     const std::uint32_t* partners = in.list.neighbors + base + k * L;

@@ -333,14 +333,13 @@ void measure_live_width(NeighborList& list) {
     const std::uint32_t first = list.slice_start[s];
     const std::uint32_t width = (list.slice_start[s + 1] - first) / kSliceRows;
     const std::uint32_t floor = touch ? std::min(list.touch_width[s], width) : 0;
-    std::uint32_t live = floor;
     const double* spring = list.springs.data() + 3 * std::size_t{first};
-    for (std::uint32_t k = width; k > floor && live == floor; --k)
-      for (std::uint32_t v = 0; v < 3 * kSliceRows; ++v)
-        if (spring[3 * kSliceRows * (k - 1) + v] != 0) {
-          live = k;
-          break;
-        }
+    auto holds_spring = [&](std::uint32_t k) {
+      const double* column = spring + 3 * kSliceRows * k;
+      return std::any_of(column, column + 3 * kSliceRows, [](double x) { return x != 0; });
+    };
+    std::uint32_t live = width;
+    while (live > floor && !holds_spring(live - 1)) --live;
     list.live_width[s] = live;
   }
 }
