@@ -8,8 +8,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "blendem/analysis/bed_indices.hpp"
-#include "blendem/fill/bed.hpp"
+#include "blendem/analysis/mixing_analysis.hpp"
+#include "blendem/fill/bed_report.hpp"
+#include "blendem/fill/median_labels.hpp"
 #include "blendem/fill/lattice.hpp"
 #include "blendem/integrate/step.hpp"
 #include "blendem/io/vtk_output.hpp"

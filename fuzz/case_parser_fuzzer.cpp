@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 #include "blendem/io/case_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <string>
 
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 #include "blendem/io/checkpoint.hpp"
 #include "blendem/io/snapshot.hpp"
 

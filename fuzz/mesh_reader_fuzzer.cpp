@@ -8,7 +8,7 @@
 #include <string>
 
 #include "blendem/geometry/stl_reader.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path = "/tmp/blendem_fuzz_mesh_" + std::to_string(::getpid()) + ".stl";

@@ -47,3 +47,10 @@ add_test(NAME bench_output
 add_test(NAME regression_fixed_case
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/compare.py $<TARGET_FILE:blendem>
                  ${CMAKE_CURRENT_BINARY_DIR}/regression-work)
+
+# The rooms of src/ include only downwards, as ARCHITECTURE.md's table says;
+# and the checker fails on a tree that breaks that (tested on copies).
+add_test(NAME layering COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_layering.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layering_checker
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layering_test.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/layering-work)

@@ -7,7 +7,7 @@
 #include <random>
 #include <utility>
 
-#include "blendem/analysis/bed_indices.hpp"
+#include "blendem/analysis/mixing_analysis.hpp"
 #include "blendem/fill/lattice.hpp"
 #include "support/scenario.hpp"
 

@@ -7,7 +7,7 @@
 
 #include <random>
 
-#include "blendem/analysis/bed_indices.hpp"
+#include "blendem/analysis/mixing_analysis.hpp"
 #include "blendem/fill/lattice.hpp"
 #include "blendem/particles/coarse_grain.hpp"
 #include "support/scenario.hpp"

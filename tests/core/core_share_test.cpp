@@ -73,10 +73,5 @@ TEST(CoreShare, JudgedWithACoreForEachSpinningThread) {
   unsetenv("OMP_WAIT_POLICY");
 }
 
-TEST(CoreShare, TheWarningSaysHowMuchOfHowManyCores) {
-  EXPECT_NE(shared_cores_warning(0.49, 2).find("the run's 2 threads got 49% of their cores' time"), std::string::npos);
-  EXPECT_NE(shared_cores_warning(0.3, 1).find("the run's 1 thread got 30% of its core's time"), std::string::npos);
-}
-
 }  // namespace
 }  // namespace blendem

@@ -4,12 +4,13 @@
 // build into build/test-cache.
 #include <gtest/gtest.h>
 
-#include "blendem/fill/bed.hpp"
+#include "blendem/fill/bed_report.hpp"
+#include "blendem/fill/median_labels.hpp"
 #include "blendem/fill/free_space.hpp"
 #include "blendem/fill/settle.hpp"
 #include "blendem/integrate/step.hpp"
 #include "blendem/io/case_file.hpp"
-#include "blendem/walls/leaks.hpp"
+#include "blendem/integrate/leaks.hpp"
 
 namespace blendem {
 namespace {

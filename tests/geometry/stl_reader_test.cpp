@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "blendem/geometry/stl_writer.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 
 namespace blendem {
 namespace {

@@ -53,7 +53,7 @@ TEST(Determinism, SameCaseTwiceAndOnOneAndTwoThreadsIsBitwiseIdentical) {
 
 TEST(Determinism, AdvanceInCallsOfManyStepsIsBitwiseStepByStep) {
   // Between the steps of one call both half kicks and the drift are one pass
-  // (step.cpp); chunks of 7 leave a rest at the end, chunks of 1 are step().
+  // (integrate/kicks.cpp); chunks of 7 leave a rest at the end, chunks of 1 are step().
   const int saved = omp_get_max_threads();
   StepDiagnostics by_step, by_7, by_500;
   const ParticleStore one = run(2, 0, &by_step);
@@ -70,7 +70,7 @@ TEST(Determinism, AdvanceInCallsOfManyStepsIsBitwiseStepByStep) {
 }
 
 // A bed large enough for the pair phase's plan to hand the threads runs of
-// several blocks (phase_plan.hpp), its beads pressed together so that every
+// several blocks (pair_phase_plan.hpp), its beads pressed together so that every
 // bead has contacts from the first step.
 ParticleStore pressed_bed(int threads, std::size_t* longest_run) {
   omp_set_num_threads(threads);

@@ -54,7 +54,7 @@ DrumResult run_drum(double rpm) {
   r.wall_speed = motion.speed * radius;
   r.torque = state.loads[drum].torque;
   r.power = state.loads[drum].power;
-  r.speed = state.poses[drum].angular_velocity.z;
+  r.speed = state.work.poses[drum].angular_velocity.z;
   return r;
 }
 

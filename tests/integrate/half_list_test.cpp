@@ -10,7 +10,7 @@
 #include <random>
 
 #include "blendem/core/reduce.hpp"
-#include "blendem/integrate/force_kernels.hpp"
+#include "blendem/integrate/contact_kernels.hpp"
 #include "support/scenario.hpp"
 
 namespace blendem {

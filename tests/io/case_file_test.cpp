@@ -8,7 +8,7 @@
 
 #include "blendem/contact/damping.hpp"
 #include "blendem/core/constants.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 
 namespace blendem {
 namespace {

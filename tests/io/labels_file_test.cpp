@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 
 namespace blendem {
 namespace {

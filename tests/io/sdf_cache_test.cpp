@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "blendem/geometry/mesh_shapes.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 #include "blendem/io/sdf_file.hpp"
 
 namespace blendem {

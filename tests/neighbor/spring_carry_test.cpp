@@ -7,7 +7,7 @@
 #include <cstring>
 #include <map>
 
-#include "blendem/neighbor/rebuild_policy.hpp"
+#include "blendem/neighbor/rebuild_and_resort.hpp"
 #include "support/scenario.hpp"
 
 namespace blendem {
@@ -97,7 +97,7 @@ void expect_touching_only_changes_nothing(unsigned resort_every) {
 
   State carried = state, touching = state;
   auto rebuild = [&](State& s, bool forces_follow) {
-    maintain_neighbors(s.particles, s.grid, s.neighbors, s.spring_carry, model.neighbor.skin,
+    maintain_neighbors(s.particles, s.work.grid, s.neighbors, s.work.spring_carry, model.neighbor.skin,
                        model.neighbor.resort_every, s.rebuilds, INFINITY, forces_follow);
   };
   rebuild(carried, false);

@@ -6,7 +6,7 @@
 #include <map>
 #include <random>
 
-#include "blendem/integrate/force_kernels.hpp"
+#include "blendem/integrate/contact_kernels.hpp"
 #include "support/scenario.hpp"
 
 namespace blendem {

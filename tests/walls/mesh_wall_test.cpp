@@ -6,7 +6,7 @@
 #include "blendem/core/constants.hpp"
 #include "blendem/geometry/mesh_shapes.hpp"
 #include "blendem/geometry/sdf_bake.hpp"
-#include "blendem/walls/leaks.hpp"
+#include "blendem/integrate/leaks.hpp"
 #include "blendem/walls/sdf_defaults.hpp"
 #include "support/scenario.hpp"
 

@@ -9,14 +9,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "blendem/analysis/bed_indices.hpp"
+#include "blendem/analysis/mixing_analysis.hpp"
 #include "blendem/app/commands.hpp"
 #include "blendem/core/core_share.hpp"
 #include "blendem/core/reduce.hpp"
 #include "blendem/core/version.hpp"
 #include "blendem/integrate/step.hpp"
 #include "blendem/io/cache_dir.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 #include "blendem/io/case_file.hpp"
 #include "blendem/io/checkpoint.hpp"
 #include "blendem/io/vtk_output.hpp"
@@ -95,7 +95,7 @@ int bench_command(const BenchOptions& options) {
     // working size when the bytes are counted: a bed at rest may not rebuild in
     // the timed steps.
     rebuild_neighbors(model, state);
-    state.timers = PhaseTimers{};
+    state.work.timers = PhaseTimers{};
     rebuilds_before = state.rebuilds;
     const auto start = std::chrono::steady_clock::now();
     core_share.start();
@@ -139,7 +139,7 @@ int bench_command(const BenchOptions& options) {
   // through rebuilds, and the rest (grid, culling, per-block scratch).
   const double part_particles = static_cast<double>(state.particles.bytes()) / n;
   const double part_list = static_cast<double>(state.neighbors.bytes()) / n;
-  const double part_carry = static_cast<double>(state.spring_carry.bytes()) / n;
+  const double part_carry = static_cast<double>(state.work.spring_carry.bytes()) / n;
   const double part_rest = bytes / n - part_particles - part_list - part_carry;
   std::printf("    of which particles %.0f, neighbor list %.0f, spring carry %.0f, grid and the rest %.0f\n",
               part_particles, part_list, part_carry, part_rest);
@@ -163,7 +163,7 @@ int bench_command(const BenchOptions& options) {
     fewest = k == 0 ? blocks : std::min(fewest, blocks);
     most = std::max(most, blocks);
   }
-  std::size_t longest_run = 0;  // blocks a thread takes in a row (phase_plan.hpp)
+  std::size_t longest_run = 0;  // blocks a thread takes in a row (pair_phase_plan.hpp)
   for (std::size_t u = 0; u + 1 < state.neighbors.run_start.size(); ++u)
     longest_run = std::max<std::size_t>(longest_run, state.neighbors.run_start[u + 1] - state.neighbors.run_start[u]);
   std::printf("  pair phases           %zu for %zu blocks of %zu rows (%zu to %zu blocks a phase, in runs of %zu)\n",
@@ -183,9 +183,9 @@ int bench_command(const BenchOptions& options) {
       {"particles", part_particles}, {"neighbor_list", part_list}, {"spring_carry", part_carry}, {"rest", part_rest}};
   std::printf("  phases (s per step, share):\n");
   double phase_total = 0;
-  for (double s : state.timers.seconds) phase_total += s;
+  for (double s : state.work.timers.seconds) phase_total += s;
   for (int p = 0; p < kPhaseCount; ++p) {
-    const double s = state.timers.seconds[p];
+    const double s = state.work.timers.seconds[p];
     std::printf("    %-26s %.4g  %5.1f%%\n", kPhaseNames[p], s / options.steps, 100 * s / wall);
     out["phase_seconds_per_step"][kPhaseNames[p]] = s / options.steps;
   }

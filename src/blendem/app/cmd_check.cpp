@@ -5,7 +5,7 @@
 #include "blendem/app/commands.hpp"
 #include "blendem/contact/damping.hpp"
 #include "blendem/core/constants.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 #include "blendem/io/case_file.hpp"
 
 namespace blendem {

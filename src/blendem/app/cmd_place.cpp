@@ -3,13 +3,14 @@
 #include <cstdio>
 
 #include "blendem/app/commands.hpp"
-#include "blendem/fill/bed.hpp"
+#include "blendem/fill/bed_report.hpp"
+#include "blendem/fill/median_labels.hpp"
 #include "blendem/fill/placement.hpp"
 #include "blendem/integrate/step.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 #include "blendem/io/case_file.hpp"
 #include "blendem/io/snapshot.hpp"
-#include "blendem/walls/leaks.hpp"
+#include "blendem/integrate/leaks.hpp"
 
 namespace blendem {
 

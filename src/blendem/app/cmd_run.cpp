@@ -12,7 +12,7 @@
 #include "blendem/fill/coarsen.hpp"
 #include "blendem/fill/placement.hpp"
 #include "blendem/integrate/step.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 #include "blendem/io/checkpoint.hpp"
 #include "blendem/io/labels_file.hpp"
 #include "blendem/io/snapshot.hpp"

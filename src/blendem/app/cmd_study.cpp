@@ -18,8 +18,8 @@
 
 #include "blendem/app/commands.hpp"
 #include "blendem/app/signals.hpp"
-#include "blendem/io/atomic_file.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/atomic_file.hpp"
+#include "blendem/core/input_error.hpp"
 #include "blendem/io/case_file.hpp"
 #include "blendem/report/run_report.hpp"
 #include "blendem/report/study_report.hpp"

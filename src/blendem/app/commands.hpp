@@ -71,4 +71,7 @@ int apply_thread_count(int threads);
 // The cores this process may run on (its affinity).
 int usable_cores();
 
+// The warning for a share of the cores below kSharedCoresBelow (core/core_share.hpp), one line.
+std::string shared_cores_warning(double share, int threads);
+
 }  // namespace blendem

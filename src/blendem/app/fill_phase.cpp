@@ -5,11 +5,12 @@
 #include <chrono>
 #include <filesystem>
 
-#include "blendem/fill/bed.hpp"
+#include "blendem/fill/bed_report.hpp"
+#include "blendem/fill/median_labels.hpp"
 #include "blendem/integrate/step.hpp"
-#include "blendem/io/atomic_file.hpp"
+#include "blendem/core/atomic_file.hpp"
 #include "blendem/io/labels_file.hpp"
-#include "blendem/walls/leaks.hpp"
+#include "blendem/integrate/leaks.hpp"
 
 namespace fs = std::filesystem;
 

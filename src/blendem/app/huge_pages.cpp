@@ -2,7 +2,7 @@
 // on transparent huge pages where the kernel gives them only on request
 // (Debian's default, `madvise`): the pair kernel's scattered reads of the
 // partners and the wall kernel's of the grids then miss the TLB far less.
-// Measured (BENCHMARKS.md, session 15): the mixer +5%, the beds within the noise.
+// Measured (docs/bench-log/2026-12-17.md): the mixer +5%, the beds within the noise.
 // Only in the executable: the library and its tests keep the default
 // allocator, and the sanitizer builds their own.
 #include <cstdlib>

@@ -8,7 +8,7 @@
 #include "blendem/app/commands.hpp"
 #include "blendem/core/version.hpp"
 #include "blendem/geometry/ribbon_mixer.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 
 int main(int argc, char** argv) {
   using namespace blendem;

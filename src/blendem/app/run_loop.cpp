@@ -16,14 +16,14 @@
 #include "blendem/core/core_share.hpp"
 #include "blendem/core/version.hpp"
 #include "blendem/integrate/step.hpp"
-#include "blendem/io/atomic_file.hpp"
+#include "blendem/core/atomic_file.hpp"
 #include "blendem/io/checkpoint.hpp"
 #include "blendem/io/mixing_series.hpp"
 #include "blendem/io/snapshot.hpp"
 #include "blendem/io/surface_series.hpp"
 #include "blendem/io/vtk_output.hpp"
 #include "blendem/io/time_series.hpp"
-#include "blendem/walls/leaks.hpp"
+#include "blendem/integrate/leaks.hpp"
 
 namespace fs = std::filesystem;
 
@@ -66,14 +66,14 @@ nlohmann::json summary_of(const RunSetup& s, const std::string& status, const st
       {"wall_time_s", wall},
       {"particle_steps_per_second", rate},
       {"core_share", core_share},
-      {"final_kinetic_energy_J", state.initialized ? kinetic_energy(state) : 0.0},
+      {"final_kinetic_energy_J", state.work.initialized ? kinetic_energy(state) : 0.0},
       {"leaks", leaks},
       {"neighbor_rebuilds", state.rebuilds},
       {"max_overlap_fraction", state.diagnostics.max_overlap_fraction},
   };
   if (!failure.empty()) j["failure"] = failure;
   if (!s.fill.is_null()) j["fill"] = s.fill;
-  for (int p = 0; p < kPhaseCount; ++p) j["phase_seconds"][kPhaseNames[p]] = state.timers.seconds[p];
+  for (int p = 0; p < kPhaseCount; ++p) j["phase_seconds"][kPhaseNames[p]] = state.work.timers.seconds[p];
   for (std::size_t b = 0; b < model.bodies.size() && b < state.loads.size(); ++b) {
     const BodyLoad& l = state.loads[b];
     j["bodies"][model.bodies[b].name] = {

@@ -1,7 +1,8 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
-#include "blendem/fill/bed.hpp"
+#include "blendem/fill/bed_report.hpp"
+#include "blendem/fill/median_labels.hpp"
 // The loop of `blendem run`: steps, outputs, checkpoints, signals, summary.
 #include <cstdint>
 #include <string>

@@ -1,6 +1,7 @@
 #include <omp.h>
 
 #include <cstdio>
+#include <string>
 
 #include "blendem/app/commands.hpp"
 
@@ -19,6 +20,16 @@ int apply_thread_count(int threads) {
                  "blendem: warning: %d threads on %d cores: the run will be slower, not faster (--threads %d)\n", used,
                  cores, cores);
   return used;
+}
+
+std::string shared_cores_warning(double share, int threads) {
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "the run's %d thread%s got %.0f%% of %s time: other processes (in a virtual machine, perhaps other "
+                "guests) run on the same cores, and a run that shares its cores is several times slower than alone "
+                "(run one at a time, or give each fewer --threads so that they add up to the cores)",
+                threads, threads == 1 ? "" : "s", 100 * share, threads == 1 ? "its core's" : "their cores'");
+  return line;
 }
 
 }  // namespace blendem

@@ -32,7 +32,4 @@ inline constexpr double kSharedCoresBelow = 0.75;
 // OMP_WAIT_POLICY=passive, when they sleep whenever one waits for another).
 bool core_share_judged(int threads, int cores);
 
-// The warning for a share below kSharedCoresBelow, one line.
-std::string shared_cores_warning(double share, int threads);
-
 }  // namespace blendem

@@ -1,7 +1,7 @@
 #pragma once
 // A software prefetch of the cache line holding `address` (for writing with
 // kWrite). GCC 12 drops __builtin_prefetch in loops whose results it deems
-// unused (session 11's binary held no prefetch at all), so on x86 the
+// unused (the binary of docs/bench-log/2026-12-15.md held no prefetch at all), so on x86 the
 // instruction is written out.
 namespace blendem {
 

@@ -34,7 +34,7 @@ SettleReport settle_bed(const Model& model, State& state, const FillSettings& se
   r.time = state.time;
   state.step = 0;
   state.time = 0;
-  state.initialized = false;  // the run's own initialize() sets up its forces at t = 0
+  state.work.initialized = false;  // the run's own initialize() sets up its forces at t = 0
   return r;
 }
 

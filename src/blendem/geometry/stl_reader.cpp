@@ -6,7 +6,7 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 
 namespace blendem {
 namespace {

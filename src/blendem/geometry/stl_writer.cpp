@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-#include "blendem/io/atomic_file.hpp"
+#include "blendem/core/atomic_file.hpp"
 
 namespace blendem {
 

@@ -1,6 +1,10 @@
 #include "blendem/integrate/model.hpp"
 
 #include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "blendem/walls/wall_slots.hpp"
 
 namespace blendem {
 
@@ -27,6 +31,21 @@ void container_box(const Model& model, Vec3& lo, Vec3& hi) {
       lo = b.bounds_min, hi = b.bounds_max;
       return;
     }
+}
+
+unsigned add_body(Model& model, std::string name, const std::vector<Shape>& shapes, Vec3 bounds_min,
+                  Vec3 bounds_max) {
+  if (model.shapes.size() + shapes.size() > kMaxWallShapes)
+    throw std::invalid_argument("more than " + std::to_string(kMaxWallShapes) + " wall shapes");
+  Body body;
+  body.name = std::move(name);
+  body.first_shape = static_cast<unsigned>(model.shapes.size());
+  body.shape_count = static_cast<unsigned>(shapes.size());
+  body.bounds_min = bounds_min;
+  body.bounds_max = bounds_max;
+  model.shapes.insert(model.shapes.end(), shapes.begin(), shapes.end());
+  model.bodies.push_back(body);
+  return static_cast<unsigned>(model.bodies.size() - 1);
 }
 
 }  // namespace blendem

@@ -58,6 +58,11 @@ struct Model {
 // domain when there is none.
 void container_box(const Model& model, Vec3& lo, Vec3& hi);
 
+// Appends a body made of `shapes` and returns its index. Bounds are what the
+// caller gives (m, world frame at rest). Call Model::build_contact_laws after.
+unsigned add_body(Model& model, std::string name, const std::vector<Shape>& shapes, Vec3 bounds_min,
+                  Vec3 bounds_max);
+
 // Signed distance of the union of a body's shapes (minimum), world frame, at rest.
 double body_distance_at_rest(const Model& model, unsigned body, Vec3 r_world);
 

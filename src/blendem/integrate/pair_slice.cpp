@@ -252,7 +252,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
     out.deepest[l] = kUniform ? deepest[l] / (2.0 * R_all) : deepest[l];
     out.contacts[l] = contacts[l], out.partner[l] = partner[l];
   }
-  // Atomic: the slices ahead are prefetched by their width (step.cpp), from
+  // Atomic: the slices ahead are prefetched by their width (pair_phase.cpp), from
   // whichever thread is before them.
   if (in.list.live_width) std::atomic_ref(in.list.live_width[slice]).store(live_after, std::memory_order_relaxed);
 }

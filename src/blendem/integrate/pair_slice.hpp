@@ -4,12 +4,12 @@
 // evaluated together, each lane summing its own row in list order, and the
 // column's reactions then added to the partners lane by lane (the list holds
 // each pair once, from the lower index). Each entry's arithmetic is
-// pair_contact_of's (force_kernels.hpp), operation for operation, with the
+// pair_contact_of's (contact_kernels.hpp), operation for operation, with the
 // branches turned into selects: the results are bitwise those of the scalar
 // slice, on any vector width and any thread count.
 #include <cstdint>
 
-#include "blendem/integrate/force_kernels.hpp"
+#include "blendem/integrate/contact_kernels.hpp"
 
 namespace blendem {
 
@@ -50,7 +50,7 @@ bool pair_slice_vectorised();
 // Evaluates the rows of slice `slice`, advancing each entry's tangential spring
 // and zeroing it where the pair is apart. The rows' own sums go to `out`; the
 // partners' reactions are added into particles.force and .torque at once, so
-// no other thread may be adding to those partners meanwhile (step.cpp's phases).
+// no other thread may be adding to those partners meanwhile (pair_phase.cpp's plan).
 void evaluate_pair_slice(const PairSliceIn& in, std::uint32_t slice, SliceSums& out);
 // The same, entry by entry through pair_contact_of, in the same order: the
 // kernel for a CPU without a vector clone or a case with more laws.

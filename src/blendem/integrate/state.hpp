@@ -1,6 +1,6 @@
 #pragma once
-// The state: everything that changes during a run. Together with the model it
-// determines the next step completely (this is what a checkpoint holds).
+// The state: everything that changes during a run, split into what a
+// checkpoint holds (State) and the step's workspace (StepWorkspace).
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -68,29 +68,26 @@ struct PhaseTimers {
 
 inline constexpr std::size_t kCullTile = 64;  // beads a tile of the wall culling; divides kReduceBlock
 
-struct State {
-  double time = 0;           // s
-  std::uint64_t step = 0;
-  ParticleStore particles;
-  NeighborList neighbors;
+// What the step keeps between its calls that a checkpoint does not hold:
+// derived from the model and the state by initialize() and resume(), or
+// scratch sized once so that no step allocates. Nothing here changes a
+// result that a resumed run would not also compute.
+struct StepWorkspace {
+  bool initialized = false;    // initialize() or resume() has set this workspace up
+  bool nominal_masses = true;  // every particle has its material's mass (η precomputed)
+  double uniform_radius = 0;   // m, the radius every particle has; 0 when they differ
+  std::vector<BodyPose> poses;  // at State::time
+  CellGrid grid;
   // The live springs at the last rebuild, carried into the list rebuilt in
   // place; kept so that no rebuild allocates (and faults in) its arrays afresh.
   SpringCarry spring_carry;
-  CellGrid grid;
-  std::uint64_t rebuilds = 0;
-  std::vector<BodyPose> poses;    // at `time`
-  std::vector<BodyLoad> loads;    // of the last force evaluation
-  StepDiagnostics diagnostics;    // of the last force evaluation
-  bool initialized = false;
-  bool nominal_masses = true;  // every particle has its material's mass (η precomputed)
-  double uniform_radius = 0;   // m, the radius every particle has; 0 when they differ
 
-  // Wall culling (not checkpointed: rebuilt from the list's build positions on
-  // resume): for each bead and body [i * body count + k], the turn of the body
-  // since the last build within which the bead stays out of its reach
-  // (measure_cull_budget in step.cpp); each body's angle then, and the
-  // slack of its grids (√3 · spacing: the interpolant between stored bricks and
-  // the constant free tiles).
+  // Wall culling (integrate/wall_cull.hpp), measured at each list build and
+  // on resume from the list's build positions: for each bead and body
+  // [i * body count + k], the turn of the body since the last build within
+  // which the bead stays out of its reach; each body's angle then, and the
+  // slack of its grids (√3 · spacing: the interpolant between stored bricks
+  // and the constant free tiles).
   std::vector<float> cull_budget;
   std::vector<double> cull_angle, cull_slack;
   // 1 where the bead was culled from the body in the last force evaluation
@@ -104,30 +101,49 @@ struct State {
   // Both taken afresh by each measure.
   std::vector<float> tile_cull_floor;
   std::vector<std::uint8_t> tile_culled_last;
-
-  // Scratch, sized once; kernels write their block partials here.
-  std::vector<BlockDiagnostics> block_diagnostics;
-  // Per block: the pair evaluation that last finished it (pair_forces' hand-over).
-  std::vector<std::uint32_t> pair_block_done;
-  std::uint32_t pair_evaluations = 0;
-  // Per run of the plan: the pair evaluation that claimed it (pair_forces).
-  std::vector<std::uint32_t> run_claimed;
-  std::vector<BodyLoad> block_loads;  // [block * body count + body]
-  std::vector<std::uint32_t> block_new_sets;  // wall sets handed out a block, as offsets (blocks + 1)
   // [block * body count + body]: the smallest cull budget of the block's beads
   // without wall slots when it was last scanned (provide_wall_sets skips a
   // block while every body has turned less); −∞ after each measure.
   std::vector<float> block_cull_floor;
-  PhaseTimers timers;
+
+  // The blocks' partial results (kReduceBlock particles a block), summed in
+  // block order at the end of a step.
+  std::vector<BlockDiagnostics> block_diagnostics;
+  std::vector<BodyLoad> block_loads;          // [block * body count + body]
+  std::vector<std::uint32_t> block_new_sets;  // wall sets handed out a block, as offsets (blocks + 1)
+  // The pair phase's hand-over (integrate/pair_phase.cpp): per block, the
+  // pair evaluation that last finished it; per run of the plan, the one that
+  // claimed it.
+  std::vector<std::uint32_t> pair_block_done;
+  std::vector<std::uint32_t> run_claimed;
+  std::uint32_t pair_evaluations = 0;
+
+  PhaseTimers timers;  // s a phase, since the workspace was made
+};
+
+// The state: what a checkpoint holds (io/checkpoint.cpp), and with the model
+// all that the next step depends on; `work` is the step's own, rebuilt from
+// these on resume.
+struct State {
+  double time = 0;  // s
+  std::uint64_t step = 0;
+  ParticleStore particles;  // with each bead's wall springs
+  NeighborList neighbors;   // with each pair's tangential spring and the positions at its build
+  std::uint64_t rebuilds = 0;     // list builds so far (every resort_every-th re-sorts)
+  std::vector<BodyLoad> loads;    // of the last force evaluation
+  StepDiagnostics diagnostics;    // of the last force evaluation
+
+  StepWorkspace work;  // not saved
 };
 
 // Bytes that the state holds (capacities), for the memory figures of `bench`.
 inline std::size_t state_bytes(const State& s) {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return s.particles.bytes() + s.neighbors.bytes() + s.spring_carry.bytes() + s.grid.bytes() + held(s.poses) +
-         held(s.loads) + held(s.cull_budget) + held(s.cull_angle) + held(s.cull_slack) + held(s.culled_last) +
-         held(s.tile_cull_floor) + held(s.tile_culled_last) +
-         held(s.block_diagnostics) + held(s.pair_block_done) + held(s.run_claimed) + held(s.block_loads) + held(s.block_new_sets) + held(s.block_cull_floor);
+  const StepWorkspace& w = s.work;
+  return s.particles.bytes() + s.neighbors.bytes() + held(s.loads) + w.spring_carry.bytes() + w.grid.bytes() +
+         held(w.poses) + held(w.cull_budget) + held(w.cull_angle) + held(w.cull_slack) + held(w.culled_last) +
+         held(w.tile_cull_floor) + held(w.tile_culled_last) + held(w.block_cull_floor) + held(w.block_diagnostics) +
+         held(w.block_loads) + held(w.block_new_sets) + held(w.pair_block_done) + held(w.run_claimed);
 }
 
 }  // namespace blendem

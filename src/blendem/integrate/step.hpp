@@ -1,19 +1,12 @@
 #pragma once
 // One time step, and the set-up before the first one.
 #include <cstdint>
-#include <stdexcept>
-#include <string>
 
+#include "blendem/integrate/guards.hpp"  // StepFault
 #include "blendem/integrate/model.hpp"
 #include "blendem/integrate/state.hpp"
 
 namespace blendem {
-
-// Thrown when a runtime guard trips (NaN, runaway speed, overlap too deep).
-// The state is left as it was at the failing step, for the diagnostic.
-struct StepFault : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // Checks the model against the state, sizes the scratch, builds the neighbor
 // list and evaluates the forces at the current time, so that `step` can start.

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "blendem/analysis/bed_indices.hpp"
+#include "blendem/analysis/mixing_analysis.hpp"
 #include "blendem/fill/placement.hpp"
 #include "blendem/fill/settle.hpp"
 #include "blendem/geometry/ribbon_mixer.hpp"

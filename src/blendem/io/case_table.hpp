@@ -11,7 +11,7 @@
 
 #include "blendem/core/units.hpp"
 #include "blendem/core/vec3.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 
 namespace blendem {
 

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "blendem/core/version.hpp"
-#include "blendem/io/atomic_file.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/atomic_file.hpp"
+#include "blendem/core/input_error.hpp"
 
 namespace blendem {
 namespace {

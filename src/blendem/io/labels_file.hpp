@@ -3,7 +3,8 @@
 // three median-plane classifications, by stable id, written once at t = 0.
 #include <string>
 
-#include "blendem/fill/bed.hpp"
+#include "blendem/fill/bed_report.hpp"
+#include "blendem/fill/median_labels.hpp"
 
 namespace blendem {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "blendem/analysis/bed_indices.hpp"
+#include "blendem/analysis/mixing_analysis.hpp"
 
 namespace blendem {
 

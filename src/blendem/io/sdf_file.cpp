@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "blendem/io/atomic_file.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/atomic_file.hpp"
+#include "blendem/core/input_error.hpp"
 #include "blendem/io/checkpoint.hpp"
 
 namespace blendem {

@@ -3,8 +3,8 @@
 #include <cstring>
 #include <fstream>
 
-#include "blendem/io/atomic_file.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/atomic_file.hpp"
+#include "blendem/core/input_error.hpp"
 
 namespace blendem {
 namespace {

@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 #include "blendem/io/time_series.hpp"
 
 namespace blendem {

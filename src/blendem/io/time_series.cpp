@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "blendem/io/atomic_file.hpp"
+#include "blendem/core/atomic_file.hpp"
 
 namespace blendem {
 

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "blendem/io/atomic_file.hpp"
+#include "blendem/core/atomic_file.hpp"
 
 namespace blendem {
 namespace {

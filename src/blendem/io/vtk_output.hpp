@@ -5,7 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "blendem/fill/bed.hpp"
+#include "blendem/fill/bed_report.hpp"
+#include "blendem/fill/median_labels.hpp"
 #include "blendem/geometry/triangle_mesh.hpp"
 #include "blendem/integrate/model.hpp"
 #include "blendem/integrate/state.hpp"

@@ -6,7 +6,7 @@
 // that lane. So the pair kernel takes the k-th entries of a slice's rows as one
 // vector (one SIMD lane a row, one GPU thread a row later); each row sums its
 // own contacts in its own order, and the reactions go to the partners lane by
-// lane after each column (step.cpp runs blocks that share no partner
+// lane after each column (pair_phase.cpp runs blocks that share no partner
 // together, so the sums come in an order fixed by the list alone). A slice is
 // as wide as its longest row; shorter rows are padded with slots whose partner
 // is the row itself, which the kernels skip. To keep that padding small, the
@@ -88,7 +88,7 @@ struct NeighborList {
   double skin = 0;                         // m
   std::size_t entries = 0;                 // listed pairs, each once (padding not counted)
   // The step's blocks (kReduceBlock rows each) in phases: the blocks of one
-  // phase add into disjoint particles (plan_phases, phase_plan.hpp).
+  // phase add into disjoint particles (plan_phases, pair_phase_plan.hpp).
   std::vector<std::uint32_t> phase_start;   // phases + 1 offsets into phase_blocks
   std::vector<std::uint32_t> phase_blocks;  // block indices, phase by phase
   // For phase_blocks[k]: the blocks that must be done before it starts (the

@@ -3,34 +3,17 @@
 //
 // Array indices change when the particles are re-sorted for locality; `id` does
 // not. Outputs and checkpoints refer to particles by id; the neighbor list's
-// springs follow a re-sort through its map of old indices (rebuild_policy.cpp).
+// springs follow a re-sort through its map of old indices (rebuild_and_resort.cpp).
 // Every array is permuted together by `apply_permutation`.
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include "blendem/core/vec3.hpp"
+#include "blendem/walls/wall_slots.hpp"
 
 namespace blendem {
 
-// Wall contacts keep their tangential history in a few slots per particle,
-// each tagged with the wall shape it belongs to; a particle touches at most a
-// handful of wall shapes at once (a corner has three).
-inline constexpr int kWallSlots = 4;
-inline constexpr std::int16_t kNoShape = -1;
-inline constexpr std::size_t kMaxWallShapes = 32767;  // what a slot's tag holds
-
-// One particle's slots: the tags packed apart from the springs (104 bytes, not
-// the 128 of four tagged springs each padded to 32).
-struct WallSlots {
-  std::int16_t shape[kWallSlots] = {kNoShape, kNoShape, kNoShape, kNoShape};  // global shape index, or kNoShape
-  Vec3 spring[kWallSlots];                                                    // m, tangential displacement
-  bool empty() const {
-    for (std::int16_t s : shape)
-      if (s != kNoShape) return false;
-    return true;
-  }
-};
 inline constexpr std::uint32_t kNoWallSet = 0xFFFFFFFFu;  // a bead whose slots are all free
 
 struct ParticleStore {

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 
 namespace blendem {
 namespace {

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "blendem/core/constants.hpp"
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 
 namespace fs = std::filesystem;
 

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "blendem/core/constants.hpp"
-#include "blendem/io/atomic_file.hpp"
+#include "blendem/core/atomic_file.hpp"
 #include "blendem/io/labels_file.hpp"
 #include "blendem/io/snapshot.hpp"
 #include "blendem/render/bed_pictures.hpp"

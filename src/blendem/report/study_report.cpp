@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "blendem/core/constants.hpp"
-#include "blendem/io/atomic_file.hpp"
+#include "blendem/core/atomic_file.hpp"
 #include "blendem/report/gnuplot.hpp"
 #include "blendem/report/html_page.hpp"
 #include "blendem/report/run_report.hpp"

@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "blendem/io/case_error.hpp"
+#include "blendem/core/input_error.hpp"
 #include "blendem/io/case_table.hpp"
 
 namespace fs = std::filesystem;

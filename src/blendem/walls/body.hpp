@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "blendem/contact/contact_law.hpp"
+#include "blendem/core/host_device.hpp"
 #include "blendem/walls/shape.hpp"
 
 namespace blendem {
@@ -45,5 +45,11 @@ struct BodyPose {
 };
 
 BodyPose body_pose(const Body& body, double time);
+
+// A world-frame point in the body's frame at this pose (its shapes are given
+// in that frame); `moving` false: a body at rest, whose frame is the world's.
+BLENDEM_HD inline Vec3 to_body_frame(const BodyPose& pose, bool moving, Vec3 r_world) {
+  return moving ? transpose_times(pose.rotation, r_world - pose.axis_point) + pose.axis_point : r_world;
+}
 
 }  // namespace blendem

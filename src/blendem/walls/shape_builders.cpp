@@ -3,7 +3,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "blendem/particles/particle_store.hpp"
 
 namespace blendem {
 namespace {
@@ -26,21 +25,6 @@ Shape capsule(Vec3 a, Vec3 b, double radius) { return {ShapeKind::capsule, a, b,
 std::vector<Shape> box_interior(Vec3 lo, Vec3 hi) {
   return {half_space(lo, {1, 0, 0}),  half_space(hi, {-1, 0, 0}), half_space(lo, {0, 1, 0}),
           half_space(hi, {0, -1, 0}), half_space(lo, {0, 0, 1}),  half_space(hi, {0, 0, -1})};
-}
-
-unsigned add_body(Model& model, std::string name, const std::vector<Shape>& shapes, Vec3 bounds_min,
-                  Vec3 bounds_max) {
-  if (model.shapes.size() + shapes.size() > kMaxWallShapes)
-    throw std::invalid_argument("more than " + std::to_string(kMaxWallShapes) + " wall shapes");
-  Body body;
-  body.name = std::move(name);
-  body.first_shape = static_cast<unsigned>(model.shapes.size());
-  body.shape_count = static_cast<unsigned>(shapes.size());
-  body.bounds_min = bounds_min;
-  body.bounds_max = bounds_max;
-  model.shapes.insert(model.shapes.end(), shapes.begin(), shapes.end());
-  model.bodies.push_back(body);
-  return static_cast<unsigned>(model.bodies.size() - 1);
 }
 
 }  // namespace blendem

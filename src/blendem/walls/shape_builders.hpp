@@ -1,9 +1,9 @@
 #pragma once
-// Building bodies from analytic shapes.
+// The analytic wall shapes by what they are (a body is made of them: Model's add_body).
 #include <string>
 #include <vector>
 
-#include "blendem/integrate/model.hpp"
+#include "blendem/walls/shape.hpp"
 
 namespace blendem {
 
@@ -13,10 +13,5 @@ Shape cylinder_exterior(Vec3 axis_point, Vec3 axis, double radius);
 Shape capsule(Vec3 a, Vec3 b, double radius);
 // The six inward half-spaces of a closed box [lo, hi]: particles live inside.
 std::vector<Shape> box_interior(Vec3 lo, Vec3 hi);
-
-// Appends a body made of `shapes` and returns its index. Bounds are what the
-// caller gives (m, world frame at rest). Call Model::build_contact_laws after.
-unsigned add_body(Model& model, std::string name, const std::vector<Shape>& shapes, Vec3 bounds_min,
-                  Vec3 bounds_max);
 
 }  // namespace blendem

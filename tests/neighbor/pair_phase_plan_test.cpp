@@ -1,4 +1,4 @@
-// The plan of the pair phase (phase_plan.cpp): the runs of one phase add into
+// The plan of the pair phase (pair_phase_plan.cpp): the runs of one phase add into
 // disjoint particle blocks, each run is consecutive blocks, each block waits
 // for exactly the last earlier writer of every particle block it adds into,
 // the first writer of each zeroes it; the searched plan ends no later than
@@ -16,7 +16,7 @@
 
 #include "blendem/core/reduce.hpp"
 #include "blendem/neighbor/cell_grid.hpp"
-#include "blendem/neighbor/phase_plan.hpp"
+#include "blendem/neighbor/pair_phase_plan.hpp"
 #include "blendem/neighbor/verlet_list.hpp"
 
 namespace blendem {

@@ -1,4 +1,4 @@
-#include "blendem/io/atomic_file.hpp"
+#include "blendem/core/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "blendem/neighbor/rebuild_policy.hpp"
+#include "blendem/neighbor/rebuild_and_resort.hpp"
 
 namespace blendem {
 
@@ -6,7 +6,7 @@ RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, Neig
                                   double skin, unsigned resort_every, std::uint64_t& rebuild_count, double moved,
                                   bool forces_follow) {
   RebuildOutcome outcome;
-  if (moved <= 0.5 * skin && list.built_at.size() == particles.size()) return outcome;
+  if (moved <= kRebuildDisplacementFraction * skin && list.built_at.size() == particles.size()) return outcome;
   outcome.rebuilt = true;
   grid.assign(particles.position);
   std::vector<std::uint32_t> old_index;

@@ -1,6 +1,5 @@
 #pragma once
-// What a filled bed is: its height, how much of the casing it fills, and its
-// per-axis labels (SPEC §5, step 2).
+// What a filled bed is: its height and how much of the casing it fills.
 #include <cstdint>
 #include <vector>
 
@@ -19,14 +18,5 @@ struct BedReport {
 // Free volume sampled on a grid of `sample_spacing` (m) over the first
 // container body's bounds (the domain when there is none).
 BedReport bed_report(const Model& model, const State& state, double sample_spacing);
-
-// Labels by stable particle id: bit a (a = 0, 1, 2 for x, y, z) is set for the
-// beads above the median plane normal to axis a. Ties are broken by id, so
-// both halves have the same count (the larger one when N is odd).
-struct BedLabels {
-  double median[3] = {0, 0, 0};  // m, the planes
-  std::vector<std::uint8_t> bits;  // [id]
-};
-BedLabels label_by_median(const ParticleStore& particles);
 
 }  // namespace blendem

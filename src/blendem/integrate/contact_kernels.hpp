@@ -1,7 +1,9 @@
 #pragma once
-// Per-particle force kernels: plain pointers and numbers in, sums out. The
-// loops that visit the particles live in forces.cpp (and, later, in a device
-// file); these functions are what both evaluate.
+// The contact kernels of one particle: a pair's contact (pair_contact_of)
+// and a bead against one body's shapes (wall_forces_of), both through the one
+// contact law (contact/contact_law.hpp). Plain pointers and numbers in, sums
+// out: the loops around them (pair_phase.cpp, pair_slice.cpp, wall_phase.cpp)
+// are the host's, and a device build would call the same functions.
 #include <cstdint>
 
 #include "blendem/contact/contact_law.hpp"
@@ -85,28 +87,6 @@ struct WallTerms {
   std::uint32_t max_overlap_shape = 0;  // global shape index of the deepest wall contact
 };
 
-// Finds the spring of `shape` among a particle's wall slots, or claims a free
-// slot; returns nullptr when all are taken.
-BLENDEM_HD inline Vec3* wall_spring_for(WallSlots& slots, std::int16_t shape) {
-  int free_slot = -1;
-  for (int s = 0; s < kWallSlots; ++s) {
-    if (slots.shape[s] == shape) return &slots.spring[s];
-    if (slots.shape[s] == kNoShape && free_slot < 0) free_slot = s;
-  }
-  if (free_slot < 0) return nullptr;
-  slots.shape[free_slot] = shape;
-  slots.spring[free_slot] = Vec3{};
-  return &slots.spring[free_slot];
-}
-
-BLENDEM_HD inline void release_wall_slot(WallSlots& slots, std::int16_t shape) {
-  for (int s = 0; s < kWallSlots; ++s)
-    if (slots.shape[s] == shape) {
-      slots.shape[s] = kNoShape;
-      slots.spring[s] = Vec3{};
-    }
-}
-
 // Contacts of particle i with every shape of one body at pose `pose`. Adds the
 // body's share of the load into `load`.
 template <class Load>
@@ -117,7 +97,7 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
   const Vec3 r = p.position[i];
   const double R = p.radius[i];
   WallSlots& slots = p.wall_pool[p.wall_set[i]];  // the caller gave the bead a set
-  const Vec3 r_body = moving ? transpose_times(pose.rotation, r - pose.axis_point) + pose.axis_point : r;
+  const Vec3 r_body = to_body_frame(pose, moving, r);
   for (unsigned s = first_shape; s < first_shape + shape_count; ++s) {
     const DistanceSample sample = sample_shape(shapes[s], grids, r_body);
     if (sample.distance >= R) {

@@ -1,4 +1,4 @@
-#include "blendem/walls/leaks.hpp"
+#include "blendem/integrate/leaks.hpp"
 
 #include "blendem/core/reduce.hpp"
 
@@ -17,8 +17,7 @@ std::size_t count_leaks(const Model& model, const State& state) {
                                 r.x > body.bounds_max.x || r.y > body.bounds_max.y || r.z > body.bounds_max.z))
         return 1;
       const BodyPose& pose = poses[b];
-      const Vec3 r_body =
-          body.motion.enabled ? transpose_times(pose.rotation, r - pose.axis_point) + pose.axis_point : r;
+      const Vec3 r_body = to_body_frame(pose, body.motion.enabled, r);
       for (unsigned s = body.first_shape; s < body.first_shape + body.shape_count; ++s)
         if (sample_shape(model.shapes[s], model.grids.data(), r_body).distance < 0) return 1;
     }

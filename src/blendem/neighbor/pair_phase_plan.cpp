@@ -1,4 +1,4 @@
-#include "blendem/neighbor/phase_plan.hpp"
+#include "blendem/neighbor/pair_phase_plan.hpp"
 
 #include <algorithm>
 #include <bit>

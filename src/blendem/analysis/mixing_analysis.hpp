@@ -5,7 +5,8 @@
 
 #include "blendem/analysis/mixing_index.hpp"
 #include "blendem/analysis/surface_velocity.hpp"
-#include "blendem/fill/bed.hpp"
+#include "blendem/fill/bed_report.hpp"
+#include "blendem/fill/median_labels.hpp"
 #include "blendem/integrate/model.hpp"
 #include "blendem/integrate/state.hpp"
 

@@ -1,4 +1,4 @@
-#include "blendem/analysis/bed_indices.hpp"
+#include "blendem/analysis/mixing_analysis.hpp"
 
 #include <algorithm>
 
@@ -34,7 +34,7 @@ std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const
   const NeighborList& list = state.neighbors;
   std::uint64_t contacts = 0, unlike0 = 0, unlike1 = 0, unlike2 = 0;
   const std::ptrdiff_t slices = list.row_count() == n ? static_cast<std::ptrdiff_t>(list.slice_count()) : 0;
-  const double uniform = state.uniform_radius;
+  const double uniform = state.work.uniform_radius;
   constexpr std::ptrdiff_t kAhead = 2;
 #pragma omp parallel for schedule(static) reduction(+ : contacts, unlike0, unlike1, unlike2)
   for (std::ptrdiff_t s = 0; s < slices; ++s) {

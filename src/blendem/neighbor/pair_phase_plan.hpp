@@ -1,6 +1,6 @@
 #pragma once
 // The order in which the threads take the particle–particle blocks of a
-// neighbor list (step.cpp's pair_forces), and what each must wait for.
+// neighbor list (integrate/pair_phase.cpp's pair_forces), and what each must wait for.
 #include "blendem/neighbor/verlet_list.hpp"
 
 namespace blendem {
@@ -16,7 +16,7 @@ namespace blendem {
 // plan, and the sums into each particle come in the same order on any thread
 // count.
 // At most max_trials colourings are tried for each run length (1: block
-// order alone, the plan before session 13).
+// order alone, the plan before 2026-12-17).
 inline constexpr unsigned kPlanTrials = 32;
 inline constexpr std::size_t kPlanRunMax = 16;
 void plan_phases(NeighborList& list, unsigned max_trials = kPlanTrials, std::size_t max_run = kPlanRunMax);

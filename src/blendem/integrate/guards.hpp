@@ -1,0 +1,29 @@
+#pragma once
+// The end of a step: the blocks' partial diagnostics and body loads summed in
+// block order (the same on any thread count), and the guards that stop a run
+// that has gone wrong (NaN, runaway speed, overlap too deep).
+#include <stdexcept>
+
+#include "blendem/integrate/model.hpp"
+#include "blendem/integrate/state.hpp"
+
+namespace blendem {
+
+// Thrown when a runtime guard trips (NaN, runaway speed, overlap too deep).
+// The state is left as it was at the failing step, for the diagnostic.
+struct StepFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// state.diagnostics and state.loads from the blocks' partials.
+void gather_diagnostics(const Model& model, State& state);
+
+// Throws StepFault, naming the particle, its partner and the limit, when a
+// guard of model.guards trips on state.diagnostics.
+void check_guards(const Model& model, const State& state);
+
+// Whether check_guards' overlap test would trip on the forces just evaluated
+// (gather_diagnostics' maximum over the blocks, taken alone).
+bool overlap_guard_trips(const Model& model, const State& state);
+
+}  // namespace blendem
