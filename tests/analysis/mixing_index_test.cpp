@@ -120,5 +120,61 @@ TEST(MixingIndex, UnlikeContactsZeroWhenSeparatedOneWhenRandom) {
   EXPECT_NEAR(unlike_contact_index(pairs, random), 1.0, 0.02);
 }
 
+// A bed built cell by cell, its indices worked out by hand (SPEC §6): five
+// cells in a row along x, four of them full (7³ = 343 beads on a lattice,
+// above the keep threshold of 0.7 · 0.74 · 247 · 6/π = 244.4) holding 50,
+// 120, 200 and 300 beads of type B, and a fifth with 100 beads, all B, which
+// is discarded from the cells but counts in the overall share y.
+TEST(MixingIndex, AHandBuiltBedGivesTheHandComputedIndices) {
+  const int kB[4] = {50, 120, 200, 300};
+  const double step = kSide / 7;
+  std::vector<Vec3> bed;
+  std::vector<bool> is_b;
+  for (int c = 0; c < 5; ++c) {
+    int placed = 0;
+    for (int k = 0; k < 7; ++k)
+      for (int j = 0; j < 7; ++j)
+        for (int i = 0; i < 7; ++i) {
+          if (c == 4 && placed == 100) continue;
+          bed.push_back({c * kSide + (i + 0.5) * step, (j + 0.5) * step, (k + 0.5) * step});
+          is_b.push_back(c == 4 || placed < kB[c]);
+          ++placed;
+        }
+  }
+  ASSERT_EQ(bed.size(), 1472u);
+  const CellSampling s{{0, 0, 0}, {5 * kSide, kSide, kSide}, kSide, kD};
+  const CellIndices m = cell_indices(bed, is_b, s);
+  EXPECT_EQ(m.cells_total, 5u);
+  ASSERT_EQ(m.cells_kept, 4u);
+  // By hand: y = 770 / 1472; y_i = b_i / 343; σ² = ¼ Σ (y_i − y)²;
+  // σ0² = y (1 − y); σr² = σ0² / 343.
+  const double y = 770.0 / 1472.0;
+  EXPECT_DOUBLE_EQ(m.y, y);
+  EXPECT_DOUBLE_EQ(m.n_rand, 343.0);
+  double sigma2 = 0;
+  for (int b : kB) sigma2 += (b / 343.0 - y) * (b / 343.0 - y) / 4;
+  const double sigma0_2 = y * (1 - y), sigmar_2 = sigma0_2 / 343;
+  // The same numbers worked out on paper, to five digits.
+  EXPECT_NEAR(y, 0.523098, 1e-6);
+  EXPECT_NEAR(sigma2, 0.0748914, 1e-7);
+  EXPECT_NEAR(sigma0_2, 0.249466, 1e-6);
+  EXPECT_NEAR(m.sigma2, sigma2, 1e-15);
+  EXPECT_NEAR(m.sigma0_2, sigma0_2, 1e-15);
+  EXPECT_NEAR(m.sigmar_2, sigmar_2, 1e-17);
+  // Lacey M = (σ0² − σ²)/(σ0² − σr²) = 0.701840: an intermediate state.
+  EXPECT_NEAR(m.lacey, 0.701840, 1e-6);
+  EXPECT_NEAR(m.lacey, (sigma0_2 - sigma2) / (sigma0_2 - sigmar_2), 1e-14);
+  // Its standard error σ² · √(2/(n − 1)) with n = 4 cells: 0.0611486 for σ²,
+  // 0.245834 for M.
+  EXPECT_NEAR(m.sigma2_std_error, sigma2 * std::sqrt(2.0 / 3.0), 1e-15);
+  EXPECT_NEAR(m.sigma2_std_error, 0.0611486, 1e-7);
+  EXPECT_NEAR(m.lacey_std_error, 0.245834, 1e-6);
+  // Kramer (σ0 − σ)/(σ0 − σr) = 0.477893; Ashton–Valentin
+  // (ln σ0² − ln σ²)/(ln σ0² − ln σr²) = 0.206122; RSD σ / y = 0.523158.
+  EXPECT_NEAR(m.kramer, 0.477893, 1e-6);
+  EXPECT_NEAR(m.ashton_valentin, 0.206122, 1e-6);
+  EXPECT_NEAR(m.rsd, 0.523158, 1e-6);
+}
+
 }  // namespace
 }  // namespace blendem

@@ -11,6 +11,8 @@
 namespace blendem {
 namespace {
 
+// Kinetic + gravitational + elastic energy; the walls' overlaps at each
+// body's pose of the state's time.
 double total_energy(const Model& model, const State& state) {
   const ParticleStore& p = state.particles;
   const double k = model.materials.materials[0].stiffness;
@@ -21,9 +23,13 @@ double total_energy(const Model& model, const State& state) {
       const double overlap = p.radius[i] + p.radius[j] - norm(p.position[i] - p.position[j]);
       if (overlap > 0) energy += 0.5 * k * overlap * overlap;
     }
-    for (const Shape& s : model.shapes) {
-      const double overlap = p.radius[i] - sample_shape(s, nullptr, p.position[i]).distance;
-      if (overlap > 0) energy += 0.5 * k * overlap * overlap;
+    for (std::size_t b = 0; b < model.bodies.size(); ++b) {
+      const Body& body = model.bodies[b];
+      const Vec3 r = to_body_frame(body_pose(body, state.time), body.motion.enabled, p.position[i]);
+      for (unsigned s = body.first_shape; s < body.first_shape + body.shape_count; ++s) {
+        const double overlap = p.radius[i] - sample_shape(model.shapes[s], nullptr, r).distance;
+        if (overlap > 0) energy += 0.5 * k * overlap * overlap;
+      }
     }
   }
   return energy;
@@ -57,6 +63,50 @@ TEST(Energy, ElasticFrictionlessGasKeepsTotalEnergy) {
   EXPECT_LT(worst, 1e-3);
   std::printf("relative energy drift over 1e5 steps: %.3g\n", worst);
   EXPECT_GT(state.rebuilds, 10u);  // the list was rebuilt and re-sorted on the way
+}
+
+// A turning paddle stirs the same kind of gas: the beads' energy grows by the
+// work the paddle does on them, ∫ P dt (P = F · v_wall summed over its
+// contacts, the body's load), within 1% of that work.
+TEST(Energy, APaddleStirringAnElasticGasAddsTheWorkItDoes) {
+  Material mat = test::table1_material();
+  mat.restitution = 1;
+  mat.friction = 0;
+  const Vec3 lo{0, 0, 0}, hi{0.03, 0.03, 0.03};
+  Model model = test::model_with(mat, lo, hi);
+  model.gravity = {0, 0, 0};
+  test::add_box(model, lo, hi, 1.0, 0.0);
+  // A rod of 4 mm through the box's middle, turning about z at 40 rad/s
+  // (its tips at 0.4 m/s), from rest over 10 ms.
+  const unsigned paddle =
+      add_body(model, "paddle", {capsule({0.005, 0.015, 0.015}, {0.025, 0.015, 0.015}, 0.002)}, lo, hi);
+  model.bodies[paddle].motion = {true, {0.015, 0.015, 0.015}, {0, 0, 1}, 40.0, 0.01, 0};
+  model.bodies[paddle].restitution = 1;
+  model.bodies[paddle].friction = 0;
+  model.build_contact_laws();
+  State state;
+  LatticeSpec lattice{{0.002, 0.002, 0.002}, {0.028, 0.028, 0.028}, 2.6e-3, 0.2e-3, 500, 11};
+  std::vector<Vec3> sites = lattice_positions(lattice);
+  std::erase_if(sites, [](Vec3 r) { return std::fabs(r.z - 0.015) < 0.0035 && std::hypot(r.x - 0.015, r.y - 0.015) < 0.0115; });
+  add_particles(state.particles, model.materials, 0, sites);
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> speed(0, 0.1);
+  for (Vec3& v : state.particles.velocity) v = {speed(rng), speed(rng), speed(rng)};
+  model.time_step = 2.5e-6;
+  initialize(model, state);
+  const double e0 = total_energy(model, state);
+  double work = 0, power_before = state.loads[paddle].power;
+  for (int s = 1; s <= 20000; ++s) {
+    step(model, state);
+    work += 0.5 * model.time_step * (power_before + state.loads[paddle].power);  // trapezoid over the step
+    power_before = state.loads[paddle].power;
+  }
+  const double gain = total_energy(model, state) - e0;
+  std::printf("energy %.4g J, gained %.4g J, the paddle's work %.4g J: %.3f%% apart\n", e0, gain, work,
+              100 * std::fabs(gain - work) / work);
+  EXPECT_GT(work, 0.05 * e0) << "the paddle should do work that matters against the gas's energy";
+  EXPECT_NEAR(gain, work, 0.01 * work);
+  EXPECT_GT(state.rebuilds, 3u);
 }
 
 }  // namespace

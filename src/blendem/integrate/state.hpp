@@ -2,7 +2,6 @@
 // The state: everything that changes during a run, split into what a
 // checkpoint holds (State) and the step's workspace (StepWorkspace).
 #include <array>
-#include <chrono>
 #include <cstdint>
 #include <vector>
 
