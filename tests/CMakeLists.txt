@@ -54,3 +54,12 @@ add_test(NAME layering COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/chec
 add_test(NAME layering_checker
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layering_test.py ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/layering-work)
+
+# The fuzz corpora replayed once through their harnesses, built without
+# libFuzzer (fuzz/replay_main.cpp): an input the fuzzer once found must not
+# crash again.
+foreach(target case_parser checkpoint mesh_reader sdf_file)
+  add_executable(${target}_replay ${PROJECT_SOURCE_DIR}/fuzz/${target}_fuzzer.cpp ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
+  target_link_libraries(${target}_replay PRIVATE blendem_lib)
+  add_test(NAME fuzz_replay_${target} COMMAND ${target}_replay ${PROJECT_SOURCE_DIR}/fuzz/corpus/${target})
+endforeach()

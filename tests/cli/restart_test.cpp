@@ -1,18 +1,18 @@
 // Exact restart through the command line: a run stopped and resumed, or
-// killed at random moments and resumed each time, ends bitwise where the
+// killed at five steps and resumed each time, ends bitwise where the
 // uninterrupted run ends; a checkpoint that fails to write (full disk) leaves
-// the previous one loadable.
+// the previous one loadable. The runs are stopped and killed at steps
+// (--stop-at-step, BLENDEM_TEST_RAISE_AT_STEP), never at moments of the
+// clock, so that a busy machine runs the same test.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -34,17 +34,19 @@ int run(const std::string& args, const std::string& env = "") {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// Starts blendem with `args` in the background, output discarded.
-pid_t spawn(std::vector<std::string> args) {
+// Runs blendem with `args`, raising `signal` in it once it has stepped to
+// `step` (BLENDEM_TEST_RAISE_AT_STEP); returns the wait status.
+int run_until(const std::string& args, std::uint64_t step, int signal) {
+  const std::string cmd = "BLENDEM_TEST_RAISE_AT_STEP=" + std::to_string(step) + ":" + std::to_string(signal) +
+                          " exec " + kExe + " " + args + " >/dev/null 2>/dev/null";
   const pid_t pid = ::fork();
-  if (pid != 0) return pid;
-  ::freopen("/dev/null", "w", stdout);
-  ::freopen("/dev/null", "w", stderr);
-  std::vector<char*> argv{const_cast<char*>(kExe.c_str())};
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  ::execv(kExe.c_str(), argv.data());
-  ::_exit(127);
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
 }
 
 // A refusal is one line that names the checkpoint and the problem.
@@ -76,11 +78,8 @@ class Restart : public ::testing::Test {
     set("checkpoint_interval = \"10 min\"", "checkpoint_interval = \"0.01 s\"");
     set("interval = \"0.1 s\"", "interval = \"0.005 s\"");  // mixing.csv rows to compare
     std::ofstream(case_file) << text;
-    const auto start = std::chrono::steady_clock::now();
     ASSERT_EQ(run("run " + case_file.string() + " -q --out " + (dir / "straight").string()), 0);
-    straight_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
-  double straight_ms = 0;  // wall time of the uninterrupted run
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir);
   }
@@ -110,52 +109,23 @@ TEST_F(Restart, ResumeOnOtherThreadCountIsBitwiseIdentical) {
   expect_same_end(out);
 }
 
-TEST_F(Restart, KilledAtFiveRandomMomentsAndResumedIsBitwiseIdentical) {
+TEST_F(Restart, KilledAtFiveStepsAndResumedIsBitwiseIdentical) {
   const fs::path out = dir / "killed";
-  const fs::path checkpoint = out / "checkpoint.bin";
-  // Each attempt is killed at a random moment after it wrote its first
-  // checkpoint (one every 10 ms of wall time), within 12% of the straight
-  // run's time after it: every attempt moves one checkpoint on or more. When
-  // the attempts run faster than the straight run did (a busy machine while
-  // it ran), the run may end before the fifth kill: then it starts over with
-  // the kills twice as soon.
+  // SIGKILL at five steps of the 6000, drawn once: each attempt resumes from
+  // the last checkpoint (the first is written by --stop-at-step; more follow
+  // every 10 ms of wall time, however many the machine's speed makes) and dies
+  // after that step's outputs and before its checkpoint, so that the outputs
+  // run ahead of the checkpoint it leaves. Whatever checkpoints the attempts
+  // wrote, the end must be bitwise the straight run's.
+  ASSERT_EQ(run("run " + case_file.string() + " -q --stop-at-step 100 --out " + out.string()), 3);
   std::mt19937 rng(2026);
-  std::uniform_real_distribution<double> share(0.0, 0.12);
-  auto written_at = [&] {
-    std::error_code ec;
-    const auto t = fs::last_write_time(checkpoint, ec);
-    return ec ? fs::file_time_type::min() : t;
-  };
-  int kills = 0;
-  for (int round = 0; round < 4 && kills < 5; ++round) {
-    fs::remove_all(out);
-    kills = 0;
-    const double soon = 1.0 / (1 << round);
-    for (int attempt = 0; attempt < 40 && kills < 5; ++attempt) {
-      const auto before = written_at();
-      const pid_t pid = fs::exists(checkpoint)
-                            ? spawn({"run", "-q", "--resume", out.string()})
-                            : spawn({"run", "-q", "--force", "--out", out.string(), case_file.string()});
-      ASSERT_GE(pid, 0);
-      int status = 0;
-      bool exited = false;
-      while (written_at() == before && !(exited = ::waitpid(pid, &status, WNOHANG) == pid))
-        std::this_thread::sleep_for(std::chrono::microseconds(500));
-      if (!exited) {
-        std::this_thread::sleep_for(
-            std::chrono::microseconds(static_cast<int>(1000 * soon * share(rng) * straight_ms)));
-        exited = ::waitpid(pid, &status, WNOHANG) == pid;
-      }
-      if (exited) {
-        ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "run failed on its own";
-        break;  // it finished before we could kill it
-      }
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      ++kills;
-    }
+  std::uniform_int_distribution<std::uint64_t> offset(100, 1100);
+  std::uint64_t at = 100;
+  for (int kill = 0; kill < 5; ++kill) {
+    at += offset(rng);
+    const int status = run_until("run -q --resume " + out.string(), at, SIGKILL);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "attempt " << kill << " at step " << at;
   }
-  EXPECT_EQ(kills, 5) << "the run was too quick to be killed five times";
   ASSERT_EQ(run("run -q --resume " + out.string()), 0);
   expect_same_end(out);
 }
@@ -163,13 +133,7 @@ TEST_F(Restart, KilledAtFiveRandomMomentsAndResumedIsBitwiseIdentical) {
 TEST_F(Restart, SigtermAndSigintWriteACheckpointAndExitWithCodeThree) {
   for (int sig : {SIGTERM, SIGINT}) {
     const fs::path out = dir / ("signal" + std::to_string(sig));
-    const pid_t pid = spawn({"run", "-q", "--out", out.string(), case_file.string()});
-    ASSERT_GE(pid, 0);
-    // A third of the way through, whatever the speed of the machine.
-    std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(30 + straight_ms / 3)));
-    ::kill(pid, sig);
-    int status = 0;
-    ::waitpid(pid, &status, 0);
+    const int status = run_until("run -q --out " + out.string() + " " + case_file.string(), 2000, sig);
     ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping";
     EXPECT_EQ(WEXITSTATUS(status), 3);
     EXPECT_NE(read_all(out / "run.log").find("checkpoint written"), std::string::npos);

@@ -12,14 +12,37 @@
 namespace blendem {
 namespace {
 
-// Keeps this thread on its core for `seconds` of wall time.
-void spin(double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  volatile unsigned long long n = 0;
-  while (std::chrono::steady_clock::now() < end) n = n + 1;
+TEST(CoreShare, NothingMeasuredIsAWholeShare) { EXPECT_EQ(CoreShare(2).share(), 1.0); }
+
+// The arithmetic, on clock readings given by the test: CPU time over wall
+// time and threads, summed over the stretches, the gaps between them not
+// counted. (Measured shares depend on what else the machine runs: the tests
+// here do not read the clocks, but for a sleeping thread's, which no load can
+// make large.)
+TEST(CoreShare, TheShareIsTheStretchesCpuTimeOverTheirWallTimeAndThreads) {
+  CoreShare one(1), two(2);
+  one.start_at(10.0, 3.0), two.start_at(10.0, 3.0);
+  one.stop_at(10.5, 3.5), two.stop_at(10.5, 3.5);  // one thread busy for 0.5 s
+  EXPECT_DOUBLE_EQ(one.wall_seconds(), 0.5);
+  EXPECT_DOUBLE_EQ(one.share(), 1.0);
+  EXPECT_DOUBLE_EQ(two.share(), 0.5);
 }
 
-TEST(CoreShare, NothingMeasuredIsAWholeShare) { EXPECT_EQ(CoreShare(2).share(), 1.0); }
+TEST(CoreShare, StretchesAddUpAndTheGapsBetweenThemDoNotCount) {
+  CoreShare share(2);
+  // Three stretches of 0.25 s with 0.4, 0.5 and 0.1 s of CPU time; in the
+  // gaps (1 s each) the process burns 7 s of CPU time that must not count.
+  double wall = 100, cpu = 50;
+  const double used[3] = {0.4, 0.5, 0.1};
+  for (double u : used) {
+    share.start_at(wall, cpu);
+    wall += 0.25, cpu += u;
+    share.stop_at(wall, cpu);
+    wall += 1.0, cpu += 7.0;
+  }
+  EXPECT_DOUBLE_EQ(share.wall_seconds(), 0.75);
+  EXPECT_NEAR(share.share(), 1.0 / (0.75 * 2), 1e-12);
+}
 
 TEST(CoreShare, AStretchSpentAsleepGotNoneOfItsCore) {
   CoreShare share(1);
@@ -28,38 +51,6 @@ TEST(CoreShare, AStretchSpentAsleepGotNoneOfItsCore) {
   share.stop();
   EXPECT_GE(share.wall_seconds(), 0.19);
   EXPECT_LT(share.share(), 0.1);
-}
-
-TEST(CoreShare, OneBusyThreadGetsItsCoreAndHalfOfTwo) {
-  CoreShare one(1), two(2);
-  one.start(), two.start();
-  spin(0.3);
-  one.stop(), two.stop();
-  // Alone on a core a busy thread gets all of it (bounds that leave room for
-  // a busy test machine, and still tell one core from two).
-  EXPECT_GT(one.share(), 0.6);
-  EXPECT_LT(one.share(), 1.05);
-  EXPECT_NEAR(two.share(), one.share() / 2, 0.02);
-}
-
-TEST(CoreShare, StretchesAddUpAndTheGapsBetweenThemDoNotCount) {
-  CoreShare share(1);
-  // The same stretches measured here, so that what the host's other guests
-  // take of the core (a busy machine) does not decide the test.
-  double cpu = 0, wall = 0;
-  for (int k = 0; k < 3; ++k) {
-    const std::clock_t c0 = std::clock();
-    const auto t0 = std::chrono::steady_clock::now();
-    share.start();
-    spin(0.05);
-    share.stop();
-    cpu += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // not stepping: not counted
-  }
-  EXPECT_NEAR(share.wall_seconds(), wall, 0.01);
-  EXPECT_LT(share.wall_seconds(), 0.2);  // the three gaps (0.15 s) are not in it
-  EXPECT_NEAR(share.share(), cpu / wall, 0.1);
 }
 
 TEST(CoreShare, JudgedWithACoreForEachSpinningThread) {

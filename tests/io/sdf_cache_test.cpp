@@ -2,7 +2,6 @@
 // instead of baked; a damaged entry is baked again.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -15,25 +14,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
-double seconds_of(const std::function<void()>& f) {
-  const auto start = std::chrono::steady_clock::now();
-  f();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-TEST(SdfCache, SecondLoadIsTheIdenticalGridAndFaster) {
+// That a read is faster than a bake is the benchmarks' to show
+// (BM_SdfBakeSphere against BM_SdfReadCachedSphere); here, that the second
+// load is read, not baked, and gives the same grid.
+TEST(SdfCache, SecondLoadIsReadFromTheCacheAndIsTheIdenticalGrid) {
   const fs::path cache = fs::temp_directory_path() / ("blendem_sdf_cache_" + std::to_string(::getpid()));
   fs::remove_all(cache);
   const TriangleMesh mesh = sphere_mesh({0, 0.01, 0}, 0.02, 5);
   const SdfBakeSettings s{0.375e-3, 1.5e-3, FreeSide::outside};
   CachedSdf first, second;
-  const double bake = seconds_of([&] { first = load_or_bake_sdf(mesh, s, cache.string()); });
-  const double read = seconds_of([&] { second = load_or_bake_sdf(mesh, s, cache.string()); });
+  first = load_or_bake_sdf(mesh, s, cache.string());
   EXPECT_FALSE(first.from_cache);
+  ASSERT_TRUE(fs::exists(first.path));
+  second = load_or_bake_sdf(mesh, s, cache.string());
   EXPECT_TRUE(second.from_cache);
+  EXPECT_EQ(second.path, first.path);
   EXPECT_TRUE(*first.grid == *second.grid);
-  EXPECT_LT(read, 0.5 * bake) << "read " << read << " s, bake " << bake << " s";
-  std::printf("bake %.3f s, cached read %.3f s (%zu bricks)\n", bake, read, first.grid->stored_bricks());
 
   // Other settings are another entry.
   SdfBakeSettings other = s;

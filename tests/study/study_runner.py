@@ -121,7 +121,24 @@ base = "base.toml"
 long_out = os.path.join(work, "long_out")
 proc = subprocess.Popen([exe, "study", long_study, "--out", long_out], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                         text=True)
-time.sleep(3)
+# Stopped once both cases are stepping (each has written series rows past
+# its first), not after a time: on a busy machine they start later.
+def stepping(folder):
+    try:
+        with open(os.path.join(folder, "series.csv")) as f:
+            return sum(1 for _ in f) >= 4
+    except OSError:
+        return False
+
+
+waited = 0.0
+while proc.poll() is None and waited < 300:
+    folders = [os.path.join(long_out, d) for d in os.listdir(long_out)] if os.path.isdir(long_out) else []
+    if sum(stepping(d) for d in folders) >= 2:
+        break
+    time.sleep(0.05)
+    waited += 0.05
+check(proc.poll() is None, "the long study is still running when both cases step")
 proc.send_signal(signal.SIGINT)
 stdout, stderr = proc.communicate(timeout=120)
 check(proc.returncode == 3, f"an interrupted study exits with 3, got {proc.returncode}: {stdout} {stderr}")

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -40,6 +42,30 @@ constexpr std::uint64_t kRunChunk = 32;
 constexpr double kShareWindow = 10;
 // Stepping shorter than this says little of the cores (start-up faults).
 constexpr double kShortestJudged = 0.05;
+
+// For the tests of interrupted runs: BLENDEM_TEST_RAISE_AT_STEP="STEP:SIGNAL"
+// makes the run raise SIGNAL in itself once a call of advance() ends at or
+// past STEP, after that call's outputs and before its checkpoint, so that a
+// test kills or stops a run at a step rather than at a moment of the clock.
+class RaiseAtStep {
+ public:
+  RaiseAtStep() {
+    const char* v = std::getenv("BLENDEM_TEST_RAISE_AT_STEP");
+    unsigned long long step = 0;
+    int signal = 0;
+    if (v && std::sscanf(v, "%llu:%d", &step, &signal) == 2) step_ = step, signal_ = signal;
+  }
+  void check(std::uint64_t step) {
+    if (signal_ == 0 || step < step_) return;
+    const int signal = signal_;
+    signal_ = 0;
+    std::raise(signal);
+  }
+
+ private:
+  std::uint64_t step_ = 0;
+  int signal_ = 0;
+};
 
 std::string snapshot_name(std::uint64_t step) {
   char buf[64];
@@ -154,6 +180,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
     progress.update(state.time, state.step, leaks);
     auto last_checkpoint = Clock::now();
     bool warned_lost_histories = false, warned_shared_cores = false;
+    RaiseAtStep raise_at_step;
     while (state.step < total_steps) {
       if (stop_requested() || (options.stop_at_step > 0 && state.step >= options.stop_at_step)) {
         progress.finish();
@@ -202,6 +229,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       if (mixing && (state.step % analysis_every == 0 || state.step == total_steps)) analyse();
       if ((snapshot_every && state.step % snapshot_every == 0) || state.step == total_steps)
         snapshot();
+      raise_at_step.check(state.step);
       if (std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= c.output.checkpoint_interval) {
         write_checkpoint(checkpoint, state, s.case_hash);
         last_checkpoint = Clock::now();

@@ -23,9 +23,13 @@ double cpu_now() {
 
 }  // namespace
 
-void CoreShare::start() { wall_at_ = wall_now(), cpu_at_ = cpu_now(); }
+void CoreShare::start() { start_at(wall_now(), cpu_now()); }
 
-void CoreShare::stop() { wall_ += wall_now() - wall_at_, cpu_ += cpu_now() - cpu_at_; }
+void CoreShare::stop() { stop_at(wall_now(), cpu_now()); }
+
+void CoreShare::start_at(double wall, double cpu) { wall_at_ = wall, cpu_at_ = cpu; }
+
+void CoreShare::stop_at(double wall, double cpu) { wall_ += wall - wall_at_, cpu_ += cpu - cpu_at_; }
 
 double CoreShare::share() const { return wall_ > 0 && threads_ > 0 ? cpu_ / (wall_ * threads_) : 1.0; }
 

@@ -14,6 +14,10 @@ class CoreShare {
   explicit CoreShare(int threads) : threads_(threads) {}
   void start();  // before a stretch of steps
   void stop();   // after it
+  // The same with the clocks' readings given: s of wall time (any origin)
+  // and s of CPU time of the whole process. start() and stop() read them.
+  void start_at(double wall, double cpu);
+  void stop_at(double wall, double cpu);
   double wall_seconds() const { return wall_; }
   double share() const;  // 1 when nothing was measured
 
