@@ -12,7 +12,8 @@ gtest_discover_tests(blendem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "
 # The command-line tests run the built executable.
 file(GLOB BLENDEM_CLI_TEST_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(blendem_cli_tests ${BLENDEM_CLI_TEST_SOURCES})
-target_link_libraries(blendem_cli_tests PRIVATE GTest::gtest_main)
+# blendem_lib for the few that read back what the executable wrote (sdf_export_test.cpp).
+target_link_libraries(blendem_cli_tests PRIVATE GTest::gtest_main blendem_lib)
 target_compile_definitions(blendem_cli_tests PRIVATE BLENDEM_EXE="$<TARGET_FILE:blendem>"
                                                      BLENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(blendem_cli_tests blendem)

@@ -73,11 +73,21 @@ TEST(SurfaceField, TopLayerOnlyWithItsMeanVelocity) {
 }
 
 TEST(SurfaceField, DepthIsAParameter) {
-  const Bed bed = layered_bed(1);
-  // One diameter deep: only the top bead of each column.
-  const SurfaceField f = surface_field(bed.position, bed.radius, bed.velocity, {-65e-3, 0, 0}, {65e-3, 0.135, 0.25},
-                                       27, 52, kD);
-  for (std::size_t k = 0; k < f.count.size(); ++k) EXPECT_GT(f.vx[k], -1) << "a buried bead was counted";
+  // A depth of L diameters takes the top L beads of each column (the next
+  // centre lies (L + ½)·d below the top), and nothing from below them.
+  for (int layers = 1; layers <= 3; ++layers) {
+    const Bed bed = layered_bed(layers);
+    const SurfaceField f = surface_field(bed.position, bed.radius, bed.velocity, {-65e-3, 0, 0},
+                                         {65e-3, 0.135, 0.25}, 27, 52, layers * kD);
+    std::vector<unsigned> columns(27 * 52, 0);  // bead columns a segment, laid out as layered_bed lays them
+    for (double x = -65e-3 + kR; x < 65e-3; x += kD)
+      for (double z = kR; z < 250e-3; z += kD)
+        ++columns[static_cast<int>(z / f.dz) * 27 + static_cast<int>((x + 65e-3) / f.dx)];
+    for (std::size_t k = 0; k < f.count.size(); ++k) {
+      EXPECT_EQ(f.count[k], columns[k] * static_cast<unsigned>(layers)) << layers << " layers, segment " << k;
+      EXPECT_GT(f.vx[k], -1) << "a buried bead was counted";
+    }
+  }
 }
 
 TEST(SurfaceField, TheSameBitsOnAnyThreadCountAsSummedInBeadOrder) {

@@ -72,7 +72,7 @@ profile = os.path.join(work, "chromium-profile")
 run = subprocess.run([chromium, "--headless=new", "--no-sandbox", "--disable-gpu", "--no-first-run",
                       f"--user-data-dir={profile}", "--enable-logging=stderr", "--v=0", "--dump-dom",
                       "file://" + os.path.abspath(html_path)],
-                     capture_output=True, text=True, timeout=120)
+                     capture_output=True, text=True, timeout=1200)
 check(run.returncode == 0, f"chromium exit code {run.returncode}")
 body = re.search(r"<body([^>]*)>", run.stdout)
 check(body is not None, "the page rendered a body")

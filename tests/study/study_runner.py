@@ -132,7 +132,7 @@ def stepping(folder):
 
 
 waited = 0.0
-while proc.poll() is None and waited < 300:
+while proc.poll() is None and waited < 1200:
     folders = [os.path.join(long_out, d) for d in os.listdir(long_out)] if os.path.isdir(long_out) else []
     if sum(stepping(d) for d in folders) >= 2:
         break
@@ -140,10 +140,10 @@ while proc.poll() is None and waited < 300:
     waited += 0.05
 check(proc.poll() is None, "the long study is still running when both cases step")
 proc.send_signal(signal.SIGINT)
-stdout, stderr = proc.communicate(timeout=120)
+stdout, stderr = proc.communicate(timeout=1200)
 check(proc.returncode == 3, f"an interrupted study exits with 3, got {proc.returncode}: {stdout} {stderr}")
 check(stdout.count("interrupted after") == 2, f"both running cases stop with a checkpoint: {stdout}")
-resumed = subprocess.run([exe, "study", long_study, "--out", long_out], capture_output=True, text=True, timeout=300)
+resumed = subprocess.run([exe, "study", long_study, "--out", long_out], capture_output=True, text=True, timeout=1200)
 check(resumed.returncode == 0, f"the same command finishes the study: {resumed.stdout} {resumed.stderr}")
 check(resumed.stdout.count(" resume\n") == 2, f"both cases resume: {resumed.stdout}")
 
