@@ -35,13 +35,19 @@ double total_energy(const Model& model, const State& state) {
   return energy;
 }
 
-TEST(Energy, ElasticFrictionlessGasKeepsTotalEnergy) {
+// Ideal springs (e = 1, μ = 0) in a closed box of 30 mm, its walls alike.
+Model elastic_frictionless_box() {
   Material mat = test::table1_material();
   mat.restitution = 1;
   mat.friction = 0;
   const Vec3 lo{0, 0, 0}, hi{0.03, 0.03, 0.03};
   Model model = test::model_with(mat, lo, hi);
   test::add_box(model, lo, hi, 1.0, 0.0);
+  return model;
+}
+
+TEST(Energy, ElasticFrictionlessGasKeepsTotalEnergy) {
+  Model model = elastic_frictionless_box();
   State state;
   LatticeSpec lattice{{0.002, 0.002, 0.002}, {0.028, 0.028, 0.028}, 2.6e-3, 0.2e-3, 1000, 7};
   add_particles(state.particles, model.materials, 0, lattice_positions(lattice));
@@ -69,13 +75,9 @@ TEST(Energy, ElasticFrictionlessGasKeepsTotalEnergy) {
 // work the paddle does on them, ∫ P dt (P = F · v_wall summed over its
 // contacts, the body's load), within 1% of that work.
 TEST(Energy, APaddleStirringAnElasticGasAddsTheWorkItDoes) {
-  Material mat = test::table1_material();
-  mat.restitution = 1;
-  mat.friction = 0;
-  const Vec3 lo{0, 0, 0}, hi{0.03, 0.03, 0.03};
-  Model model = test::model_with(mat, lo, hi);
+  Model model = elastic_frictionless_box();
   model.gravity = {0, 0, 0};
-  test::add_box(model, lo, hi, 1.0, 0.0);
+  const Vec3 lo = model.domain_min, hi = model.domain_max;
   // A rod of 4 mm through the box's middle, turning about z at 40 rad/s
   // (its tips at 0.4 m/s), from rest over 10 ms.
   const unsigned paddle =
