@@ -107,20 +107,19 @@ TEST(RibbonHelix, TheVolumesAreTheTroughsAndTheHelicesTimesTheirSections) {
   // (the lead does not enter: the section is taken in the axial plane).
   double ribbons = 0;
   const double t = s.ribbon_thickness;
-  for (const auto [R, w] : {std::pair{0.5 * s.outer_ribbon_diameter, s.outer_ribbon_width},
-                            std::pair{0.5 * s.inner_ribbon_diameter, s.inner_ribbon_width}})
-    ribbons += 2 * ((w - t) * t + 0.25 * kPi * t * t) * (R - 0.5 * w) * 2 * kPi * s.turns;
-  const double shaft = kPi * 0.25 * s.shaft_diameter * s.shaft_diameter * L;
   // The rods: three a ribbon (at its ends and half way, one turn), each from
   // inside the shaft to the ribbon's middle radius: between their length
   // outside the shaft and their length from the axis.
   double rods_outside = 0, rods_from_axis = 0;
   const double rod_area = 0.25 * kPi * s.rod_diameter * s.rod_diameter;
-  for (const auto [R, w] : {std::pair{0.5 * s.outer_ribbon_diameter, s.outer_ribbon_width},
-                            std::pair{0.5 * s.inner_ribbon_diameter, s.inner_ribbon_width}}) {
+  const std::pair<double, double> kinds[2] = {{0.5 * s.outer_ribbon_diameter, s.outer_ribbon_width},
+                                              {0.5 * s.inner_ribbon_diameter, s.inner_ribbon_width}};
+  for (const auto& [R, w] : kinds) {  // two ribbons of each kind
+    ribbons += 2 * ((w - t) * t + 0.25 * kPi * t * t) * (R - 0.5 * w) * 2 * kPi * s.turns;
     rods_outside += 2 * 3 * rod_area * (R - 0.5 * w - 0.5 * s.shaft_diameter);
     rods_from_axis += 2 * 3 * rod_area * (R - 0.5 * w);
   }
+  const double shaft = kPi * 0.25 * s.shaft_diameter * s.shaft_diameter * L;
   // The mesh holds its parts whole (their overlaps counted twice), its round
   // edges as facets a little inside the true arcs.
   const double blade = m.blade.volume();
