@@ -49,7 +49,7 @@ asan: deps
 # The threaded tests under ThreadSanitizer. clang with LLVM's OpenMP runtime,
 # whose Archer tool tells TSan about OpenMP's barriers (libgomp's are invisible
 # to it and would be reported as races).
-TSAN_TESTS := Determinism|HalfList|VerletList|ListBuild|Energy|Drum|Restart|CheckpointResume|WallCull|SurfaceField
+TSAN_TESTS := Determinism|HalfList|VerletList|ListBuild|Energy|Drum|Restart|CheckpointResume|WallCull|SurfaceField|Momentum|RotatingPaddle
 tsan: deps
 	cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBLENDEM_BENCH=OFF \
 	  -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_CXX_FLAGS="-fsanitize=thread"
