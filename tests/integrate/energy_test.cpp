@@ -46,15 +46,20 @@ Model elastic_frictionless_box() {
   return model;
 }
 
+// Gas speeds: each velocity component normal with deviation `sigma` (m/s).
+void give_random_velocities(State& state, double sigma, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> speed(0, sigma);
+  for (Vec3& v : state.particles.velocity) v = {speed(rng), speed(rng), speed(rng)};
+}
+
 TEST(Energy, ElasticFrictionlessGasKeepsTotalEnergy) {
   Model model = elastic_frictionless_box();
   State state;
   LatticeSpec lattice{{0.002, 0.002, 0.002}, {0.028, 0.028, 0.028}, 2.6e-3, 0.2e-3, 1000, 7};
   add_particles(state.particles, model.materials, 0, lattice_positions(lattice));
   ASSERT_EQ(state.particles.size(), 1000u);
-  std::mt19937_64 rng(3);
-  std::normal_distribution<double> speed(0, 0.3);
-  for (Vec3& v : state.particles.velocity) v = {speed(rng), speed(rng), speed(rng)};
+  give_random_velocities(state, 0.3, 3);
   // The force switches on with a kink at first touch, so velocity Verlet's
   // energy error grows with Δt at each collision; a quarter of Table 1's Δt
   // keeps the drift of 10⁵ steps well inside 0.1%.
@@ -89,11 +94,11 @@ TEST(Energy, APaddleStirringAnElasticGasAddsTheWorkItDoes) {
   State state;
   LatticeSpec lattice{{0.002, 0.002, 0.002}, {0.028, 0.028, 0.028}, 2.6e-3, 0.2e-3, 500, 11};
   std::vector<Vec3> sites = lattice_positions(lattice);
-  std::erase_if(sites, [](Vec3 r) { return std::fabs(r.z - 0.015) < 0.0035 && std::hypot(r.x - 0.015, r.y - 0.015) < 0.0115; });
+  std::erase_if(sites, [](Vec3 r) {  // clear of the rod's sweep
+    return std::fabs(r.z - 0.015) < 0.0035 && std::hypot(r.x - 0.015, r.y - 0.015) < 0.0115;
+  });
   add_particles(state.particles, model.materials, 0, sites);
-  std::mt19937_64 rng(4);
-  std::normal_distribution<double> speed(0, 0.1);
-  for (Vec3& v : state.particles.velocity) v = {speed(rng), speed(rng), speed(rng)};
+  give_random_velocities(state, 0.1, 4);
   model.time_step = 2.5e-6;
   initialize(model, state);
   const double e0 = total_energy(model, state);
