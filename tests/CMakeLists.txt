@@ -7,7 +7,11 @@ target_include_directories(blendem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(blendem_tests PRIVATE BLENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  BLENDEM_TEST_CACHE="${CMAKE_BINARY_DIR}/test-cache")
 target_link_libraries(blendem_tests PRIVATE blendem_lib GTest::gtest_main)
-gtest_discover_tests(blendem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+# One thread unless a test sets its own count: results do not depend on it
+# (the determinism tests show it, on 1, 2 and 3 threads), and two threads on a
+# machine whose cores are busy wait on each other at every barrier (20-40x
+# slower), so the suite would fail on a loaded CI machine for no fault of ours.
+gtest_discover_tests(blendem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # The command-line tests run the built executable.
 file(GLOB BLENDEM_CLI_TEST_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
@@ -17,7 +21,7 @@ target_link_libraries(blendem_cli_tests PRIVATE GTest::gtest_main blendem_lib)
 target_compile_definitions(blendem_cli_tests PRIVATE BLENDEM_EXE="$<TARGET_FILE:blendem>"
                                                      BLENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(blendem_cli_tests blendem)
-gtest_discover_tests(blendem_cli_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(blendem_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # VTK's own reader checks the .vtp/.pvd output (Debian's python3-vtk9).
 add_test(NAME vtk_read_back

@@ -160,6 +160,8 @@ TEST(PhasePlan, TheSearchedPlanEndsSoonerThanBlockOrderOnABed) {
 }
 
 TEST(PhasePlan, ThePlanIsAFunctionOfTheRowsAloneOnAnyThreadCount) {
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);  // built on two threads, laid out again on one
   NeighborList list = bed_list();
   const std::vector<std::uint32_t> blocks = list.phase_blocks, after = list.after, firsts = list.firsts,
                                    run_start = list.run_start;
@@ -174,7 +176,6 @@ TEST(PhasePlan, ThePlanIsAFunctionOfTheRowsAloneOnAnyThreadCount) {
     }
     offsets[i + 1] = static_cast<std::uint32_t>(partner.size());
   }
-  const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   NeighborList again;
   set_rows(offsets, partner, springs, again);

@@ -37,7 +37,7 @@ snapshot_interval = "0.03 s"
 vtk = false
 """ + paddle_box_walls(30, 50, 4, 5, 1.5, 300))
 out = os.path.join(work, "report_run")
-subprocess.run([exe, "run", case, "--out", out, "--force", "--quiet", "--threads", "2"], check=True)
+subprocess.run([exe, "run", case, "--out", out, "--force", "--quiet", "--threads", "1"], check=True)
 subprocess.run([exe, "report", out], check=True)
 
 check = Checks()
