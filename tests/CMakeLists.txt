@@ -7,11 +7,14 @@ target_include_directories(blendem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(blendem_tests PRIVATE BLENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  BLENDEM_TEST_CACHE="${CMAKE_BINARY_DIR}/test-cache")
 target_link_libraries(blendem_tests PRIVATE blendem_lib GTest::gtest_main)
-# One thread unless a test sets its own count: results do not depend on it
-# (the determinism tests show it, on 1, 2 and 3 threads), and two threads on a
-# machine whose cores are busy wait on each other at every barrier (20-40x
-# slower), so the suite would fail on a loaded CI machine for no fault of ours.
-gtest_discover_tests(blendem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+# Every test runs on a busy machine as it runs alone, only slower: one thread
+# unless the test sets its own count (results do not depend on it, as the
+# determinism tests show on 1, 2 and 3 threads), and threads that sleep when
+# they wait. With OpenMP's spinning waits, two threads on two cores that other
+# processes keep busy wait a time slice at each barrier: a determinism test of
+# 0.8 s alone took 224 s beside two busy loops, and 6.8 s with passive waits.
+set(BLENDEM_TEST_ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+gtest_discover_tests(blendem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${BLENDEM_TEST_ENVIRONMENT}")
 
 # The command-line tests run the built executable.
 file(GLOB BLENDEM_CLI_TEST_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
@@ -21,7 +24,7 @@ target_link_libraries(blendem_cli_tests PRIVATE GTest::gtest_main blendem_lib)
 target_compile_definitions(blendem_cli_tests PRIVATE BLENDEM_EXE="$<TARGET_FILE:blendem>"
                                                      BLENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(blendem_cli_tests blendem)
-gtest_discover_tests(blendem_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+gtest_discover_tests(blendem_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${BLENDEM_TEST_ENVIRONMENT}")
 
 # VTK's own reader checks the .vtp/.pvd output (Debian's python3-vtk9).
 add_test(NAME vtk_read_back
@@ -67,4 +70,9 @@ foreach(target case_parser checkpoint mesh_reader sdf_file)
   add_executable(${target}_replay ${PROJECT_SOURCE_DIR}/fuzz/${target}_fuzzer.cpp ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
   target_link_libraries(${target}_replay PRIVATE blendem_lib)
   add_test(NAME fuzz_replay_${target} COMMAND ${target}_replay ${PROJECT_SOURCE_DIR}/fuzz/corpus/${target})
+  list(APPEND BLENDEM_SCRIPT_TESTS fuzz_replay_${target})
 endforeach()
+
+set_tests_properties(vtk_read_back report_page study_runner coarse_grain_equivalence bench_output
+                     regression_fixed_case layering layering_checker ${BLENDEM_SCRIPT_TESTS}
+                     PROPERTIES ENVIRONMENT "${BLENDEM_TEST_ENVIRONMENT}")

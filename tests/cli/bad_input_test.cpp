@@ -126,7 +126,7 @@ TEST_F(BadCase, BinaryGarbage) {
   for (int i = 0; i < 4096; ++i) junk.push_back(static_cast<char>((i * 7919) % 256));
   expect_one_line_error(check(junk), "case.toml");
 }
-TEST_F(BadCase, MissingFile) { expect_one_line_error(run("check " + (dir / "nothing.toml").string()), "cannot open"); }
+TEST_F(BadCase, MissingFile) { expect_one_line_error(run("check " + (dir / "nothing.toml").string()), "no such case file"); }
 TEST_F(BadCase, TooManyParticlesToFit) {
   const fs::path file = dir / "case.toml";
   std::ofstream(file) << edited("count = 500", "count = 90000");

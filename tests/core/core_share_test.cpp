@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <string>
 #include <thread>
 
 namespace blendem {
@@ -52,15 +53,19 @@ TEST(CoreShare, AStretchSpentAsleepGotNoneOfItsCore) {
   EXPECT_LT(share.share(), 0.1);
 }
 
-TEST(CoreShare, JudgedWithACoreForEachSpinningThread) {
+TEST(CoreShare, JudgedWithACoreForEachSpinningThreadOrOnOneThread) {
+  const char* was = std::getenv("OMP_WAIT_POLICY");
+  const std::string saved = was ? was : "";
   unsetenv("OMP_WAIT_POLICY");
   EXPECT_TRUE(core_share_judged(2, 2));
   EXPECT_FALSE(core_share_judged(3, 2));
   setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-  EXPECT_FALSE(core_share_judged(1, 2));
+  EXPECT_FALSE(core_share_judged(2, 2));
+  EXPECT_TRUE(core_share_judged(1, 2));  // one thread waits on no other
   setenv("OMP_WAIT_POLICY", "active", 1);
-  EXPECT_TRUE(core_share_judged(1, 2));
-  unsetenv("OMP_WAIT_POLICY");
+  EXPECT_TRUE(core_share_judged(2, 2));
+  if (was) setenv("OMP_WAIT_POLICY", saved.c_str(), 1);
+  else unsetenv("OMP_WAIT_POLICY");
 }
 
 }  // namespace

@@ -64,7 +64,13 @@ double median_seconds(int repeats, Work&& work) {
 }  // namespace
 
 int bench_command(const BenchOptions& options) {
-  const int threads = apply_thread_count(options.threads);
+  int threads = 0;
+  try {
+    threads = apply_thread_count(options.threads);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "blendem: error: %s\n", e.what());
+    return kExitBadInput;
+  }
   const std::string cache = options.cache_dir.empty() ? default_cache_dir() : options.cache_dir;
   const bool mixer = options.bench_case == "mixer";
   const std::size_t particles = options.particles ? options.particles : mixer ? 400'000 : 100'000;

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "blendem/app/commands.hpp"
+#include "blendem/app/folder_lock.hpp"
 #include "blendem/app/run_loop.hpp"
 #include "blendem/fill/coarsen.hpp"
 #include "blendem/fill/placement.hpp"
@@ -24,16 +25,23 @@ namespace blendem {
 namespace {
 
 // Makes the output folder; refuses a non-empty one unless forced.
+// Makes the output folder and locks it; refuses a non-empty one unless
+// forced, and one that another run holds even then.
 void prepare_output(const std::string& dir, bool force) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw InputError(dir + ": the output path exists and is not a folder");
-    if (!fs::is_empty(dir, ec) && !force)
-      throw InputError(dir + ": output folder exists and is not empty; pass --force to replace its files, or "
-                             "--resume to continue its run");
+    lock_folder_if_locked(dir);
+    bool empty = true;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
+      if (e.path().filename() != kLockFileName) empty = false;
+    if (!empty && !force)
+      throw InputError(dir + ": output folder exists and is not empty; pass --force to replace its files" +
+                       (fs::exists(fs::path(dir) / "checkpoint.bin") ? ", or --resume to continue its run" : ""));
   }
   fs::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the output folder: " + ec.message());
+  lock_folder(dir);
   const std::string probe = (fs::path(dir) / ".write-test").string();
   {
     std::ofstream test(probe);
@@ -108,6 +116,7 @@ RunSetup start_resumed(const RunOptions& options) {
   s.resumed = true;
   const std::string case_copy = (fs::path(s.out_dir) / "case.toml").string();
   if (!fs::exists(case_copy)) throw InputError(s.out_dir + ": not a blendem run folder (no case.toml)");
+  lock_folder(s.out_dir);
   CaseLoadOptions load;
   load.mesh_dir = (fs::path(s.out_dir) / "meshes").string();
   s.run_case = load_case(case_copy, load);
@@ -129,6 +138,8 @@ void set_up_logging(const std::string& dir, bool append, bool quiet) {
   auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>((fs::path(dir) / "run.log").string(), !append);
   auto logger = std::make_shared<spdlog::logger>("blendem", spdlog::sinks_init_list{console, file});
   logger->set_pattern("[%Y-%m-%d %H:%M:%S] %v");
+  // Each line reaches run.log as it is logged: a killed run's log says how far it got.
+  logger->flush_on(spdlog::level::trace);
   spdlog::set_default_logger(logger);
 }
 
@@ -136,17 +147,20 @@ void set_up_logging(const std::string& dir, bool append, bool quiet) {
 
 int run_command(const RunOptions& options) {
   RunSetup setup;
+  int threads = 0;
   try {
     if (options.resume_dir.empty() && options.case_file.empty())
       throw InputError("give a case file, or --resume DIR to continue a run");
     if (!options.resume_dir.empty() && !options.out_dir.empty())
       throw InputError("--resume continues the run in its own folder; --out cannot be given with it");
+    // Before anything is read or written: a refused count leaves the folder as it was.
+    threads = apply_thread_count(options.threads);
     setup = options.resume_dir.empty() ? start_new(options) : start_resumed(options);
   } catch (const InputError& e) {
     std::fprintf(stderr, "blendem: error: %s\n", e.what());
     return kExitBadInput;
   }
-  setup.threads = apply_thread_count(options.threads);
+  setup.threads = threads;
   set_up_logging(setup.out_dir, setup.resumed, options.quiet);
   return run_loop(setup, options);
 }

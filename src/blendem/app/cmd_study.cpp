@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "blendem/app/commands.hpp"
+#include "blendem/app/folder_lock.hpp"
 #include "blendem/app/signals.hpp"
 #include "blendem/core/atomic_file.hpp"
 #include "blendem/core/input_error.hpp"
@@ -121,6 +122,13 @@ int study_command(const StudyOptions& options) {
   }
   const int parallel = options.parallel > 0 ? options.parallel : plan.parallel;
   const int threads = options.threads > 0 ? options.threads : plan.threads;
+  try {
+    check_thread_count(threads, options.threads > 0 ? "--threads " + std::to_string(threads)
+                                                    : options.study_file + ": threads = " + std::to_string(threads));
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "blendem: error: %s\n", e.what());
+    return kExitBadInput;
+  }
   std::error_code ec;
   fs::create_directories(out / "cases", ec);
   fs::create_directories(out / "logs", ec);
@@ -128,9 +136,24 @@ int study_command(const StudyOptions& options) {
     std::fprintf(stderr, "blendem: error: %s: cannot create the study folder: %s\n", out.c_str(), ec.message().c_str());
     return kExitBadInput;
   }
+  // One study at a time in a folder (each case's run locks its own folder too).
+  try {
+    lock_folder(out.string());
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "blendem: error: %s\n", e.what());
+    return kExitBadInput;
+  }
 
   std::vector<Job> jobs;
+  const std::size_t matrix_cases = std::count_if(plan.cases.begin(), plan.cases.end(),
+                                                 [](const StudyCase& c) { return !c.text.empty(); });
+  std::size_t written = 0;
   for (const StudyCase& c : plan.cases) {
+    // Many case files take a while to compare and write: say how far it got.
+    if (!c.text.empty() && matrix_cases >= 100 && ++written % (matrix_cases / 10) == 0) {
+      std::printf("writing the study's case files: %zu of %zu\n", written, matrix_cases);
+      std::fflush(stdout);
+    }
     Job j;
     j.c = c;
     j.out = out / c.name;

@@ -65,8 +65,15 @@ struct PlaceOptions {
 };
 int place_command(const PlaceOptions& options);
 
+// More threads than this per core only wait on one another (100 steps a
+// minute at --threads 4096 on 2 cores): refused, exit 2.
+inline constexpr int kMaxThreadsPerCore = 4;
+// Throws InputError when `threads` exceeds kMaxThreadsPerCore per usable core;
+// `what` names where the count came from ("--threads 64").
+void check_thread_count(int threads, const std::string& what);
 // Applies --threads (0: OMP_NUM_THREADS or all cores); returns the count used
-// and warns on stderr when it exceeds usable_cores().
+// and warns on stderr when it exceeds usable_cores(). Throws InputError (the
+// check above) before it changes anything.
 int apply_thread_count(int threads);
 // The cores this process may run on (its affinity).
 int usable_cores();

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "blendem/app/fill_phase.hpp"
@@ -139,6 +140,19 @@ int run_loop(RunSetup& s, const RunOptions& options) {
   CoreShare core_share(s.threads), window_share(s.threads);
   std::size_t leaks = 0;
   int code = kExitOk;
+  // The step of the checkpoint in the folder (a resumed run starts from one).
+  std::optional<std::uint64_t> checkpointed;
+  if (s.resumed) checkpointed = state.step;
+  auto write_checkpoint_now = [&] {
+    write_checkpoint(checkpoint, state, s.case_hash);
+    checkpointed = state.step;
+  };
+  // A guard's stop would come again on a resume (the run is deterministic): no hint then.
+  auto what_is_kept = [&](bool resumable) {
+    if (!checkpointed) return std::string("no checkpoint was written yet: the run must start again");
+    return "the last good checkpoint, of step " + std::to_string(*checkpointed) + ", is kept" +
+           (resumable ? ": blendem run --resume " + s.out_dir : "");
+  };
   try {
     std::unique_ptr<TimeSeriesWriter> series;
     std::unique_ptr<MixingSeriesWriter> mixing;
@@ -184,7 +198,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
     while (state.step < total_steps) {
       if (stop_requested() || (options.stop_at_step > 0 && state.step >= options.stop_at_step)) {
         progress.finish();
-        write_checkpoint(checkpoint, state, s.case_hash);
+        write_checkpoint_now();
         status = "interrupted";
         failure = stop_requested() ? "stopped by signal " + std::to_string(stop_signal())
                                    : std::string("stopped by --stop-at-step");
@@ -231,14 +245,14 @@ int run_loop(RunSetup& s, const RunOptions& options) {
         snapshot();
       raise_at_step.check(state.step);
       if (std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= c.output.checkpoint_interval) {
-        write_checkpoint(checkpoint, state, s.case_hash);
+        write_checkpoint_now();
         last_checkpoint = Clock::now();
       }
       progress.update(state.time, state.step, leaks, state.step == total_steps);
     }
     if (code == kExitOk) {
       progress.finish();
-      write_checkpoint(checkpoint, state, s.case_hash);
+      write_checkpoint_now();
     }
     // Not warned over a window (a run shorter than one, or one whose last part
     // shared): judged as a whole at its end.
@@ -248,12 +262,12 @@ int run_loop(RunSetup& s, const RunOptions& options) {
   } catch (const StepFault& e) {
     status = "stopped by a runtime guard";
     failure = e.what();
-    spdlog::error("run stopped: {} (the last good checkpoint is kept)", e.what());
+    spdlog::error("run stopped: {} ({})", e.what(), what_is_kept(false));
     code = kExitFailure;
   } catch (const std::runtime_error& e) {
     status = "stopped by an I/O failure";
     failure = e.what();
-    spdlog::error("run stopped: {} (the last good checkpoint is kept)", e.what());
+    spdlog::error("run stopped: {} ({})", e.what(), what_is_kept(true));
     code = kExitFailure;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();

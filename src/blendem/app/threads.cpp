@@ -4,13 +4,28 @@
 #include <string>
 
 #include "blendem/app/commands.hpp"
+#include "blendem/core/input_error.hpp"
 
 namespace blendem {
 
 int usable_cores() { return omp_get_num_procs(); }
 
+void check_thread_count(int threads, const std::string& what) {
+  const int cores = usable_cores();
+  if (threads > kMaxThreadsPerCore * cores)
+    throw InputError(what + ": more than " + std::to_string(kMaxThreadsPerCore) +
+                     " threads per core (this process may run on " + std::to_string(cores) + " core" +
+                     (cores == 1 ? "" : "s") + "); a run is fastest with one thread per core (--threads " +
+                     std::to_string(cores) + ")");
+}
+
 int apply_thread_count(int threads) {
-  if (threads > 0) omp_set_num_threads(threads);
+  if (threads > 0) {
+    check_thread_count(threads, "--threads " + std::to_string(threads));
+    omp_set_num_threads(threads);
+  } else {
+    check_thread_count(omp_get_max_threads(), "OMP_NUM_THREADS=" + std::to_string(omp_get_max_threads()));
+  }
   const int used = omp_get_max_threads(), cores = usable_cores();
   // Threads beyond the cores wait on each other at every phase: a 100 000-bead
   // bed ran 25% slower on 4 threads than on 2 on a 2-core machine, and a test

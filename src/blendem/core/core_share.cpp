@@ -35,7 +35,8 @@ double CoreShare::share() const { return wall_ > 0 && threads_ > 0 ? cpu_ / (wal
 
 bool core_share_judged(int threads, int cores) {
   const char* policy = std::getenv("OMP_WAIT_POLICY");
-  return threads <= cores && !(policy && strcasecmp(policy, "passive") == 0);
+  // One thread waits on no other, whatever the policy.
+  return threads == 1 || (threads <= cores && !(policy && strcasecmp(policy, "passive") == 0));
 }
 
 }  // namespace blendem

@@ -33,7 +33,8 @@ inline constexpr double kSharedCoresBelow = 0.75;
 // Whether a run's share says anything of other processes: with a core for
 // each thread (more threads than cores are warned of apart, and they sleep in
 // OpenMP's waits), and threads that spin while they wait (not with
-// OMP_WAIT_POLICY=passive, when they sleep whenever one waits for another).
+// OMP_WAIT_POLICY=passive, when they sleep whenever one waits for another;
+// one thread is judged under any policy).
 bool core_share_judged(int threads, int cores);
 
 }  // namespace blendem

@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "blendem/core/constants.hpp"
+#include "blendem/core/user_text.hpp"
 
 namespace blendem {
 namespace {
@@ -47,7 +48,7 @@ bool parse_factor(std::string_view text, double& factor, Dimension& d, std::stri
   if (!power_text.empty()) {
     auto [ptr, ec] = std::from_chars(power_text.data(), power_text.data() + power_text.size(), power);
     if (ec != std::errc() || ptr != power_text.data() + power_text.size()) {
-      error = "bad power in unit '" + std::string(text) + "'";
+      error = "bad power in unit " + in_quotes(text);
       return false;
     }
   }
@@ -63,7 +64,7 @@ bool parse_factor(std::string_view text, double& factor, Dimension& d, std::stri
       return true;
     }
   }
-  error = "unknown unit '" + std::string(symbol) + "'";
+  error = "unknown unit " + in_quotes(symbol);
   return false;
 }
 
@@ -91,11 +92,11 @@ std::optional<Quantity> parse_quantity(std::string_view text, std::string& error
   char* end = nullptr;
   const double number = std::strtod(begin, &end);
   if (end == begin) {
-    error = "'" + s + "' does not start with a number";
+    error = in_quotes(s) + " does not start with a number";
     return std::nullopt;
   }
   if (!std::isfinite(number)) {
-    error = "'" + s + "' is not a finite number";
+    error = in_quotes(s) + " is not a finite number";
     return std::nullopt;
   }
   std::string_view rest(end);
@@ -109,7 +110,7 @@ std::optional<Quantity> parse_quantity(std::string_view text, std::string& error
     std::string_view token = rest.substr(0, cut);
     // "·" is two bytes in UTF-8; find_first_of stops at its first byte.
     if (token.empty()) {
-      error = "malformed unit in '" + s + "'";
+      error = "malformed unit in " + in_quotes(s);
       return std::nullopt;
     }
     double factor = 1;

@@ -188,8 +188,15 @@ void pair_forces(const Model& model, State& state) {
       for (std::size_t k = list.run_start[u]; k < list.run_start[u + 1]; ++k) {
         for (std::uint32_t e = list.after_start[k]; e < list.after_start[k + 1]; ++e) {
           const std::atomic_ref<std::uint32_t> flag(done[list.after[e]]);
-          for (unsigned spins = 0; flag.load(std::memory_order_acquire) != now; ++spins)
-            if (spins > 64) std::this_thread::yield();
+          // A short spin, then asleep until the block's thread says it is
+          // done: a thread that yielded instead gave its core to whatever else
+          // ran there for a whole time slice, and on a busy machine every
+          // step took milliseconds.
+          for (unsigned spins = 0;; ++spins) {
+            const std::uint32_t seen = flag.load(std::memory_order_acquire);
+            if (seen == now) break;
+            if (spins > 64) flag.wait(seen, std::memory_order_acquire);
+          }
         }
         for (std::uint32_t e = list.firsts_start[k]; e < list.firsts_start[k + 1]; ++e) {
           const std::size_t first = list.firsts[e] * kReduceBlock, end = std::min(p.size(), first + kReduceBlock);
@@ -200,6 +207,7 @@ void pair_forces(const Model& model, State& state) {
         diag = BlockDiagnostics{};
         pair_forces_of_block(in, slices, b, vectorised, diag);
         std::atomic_ref<std::uint32_t>(done[b]).store(now, std::memory_order_release);
+        std::atomic_ref<std::uint32_t>(done[b]).notify_all();
       }
     }
   }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "blendem/contact/damping.hpp"
+#include "blendem/core/user_text.hpp"
 #include "blendem/geometry/mesh_shapes.hpp"
 #include "blendem/io/cache_dir.hpp"
 #include "blendem/io/case_table.hpp"
@@ -123,11 +124,7 @@ void read_body(CaseTable& t, Model& model, const Material& material, Bounds& dom
 }  // namespace
 
 Case load_case(const std::string& file, const CaseLoadOptions& options) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot open the case file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return load_case_text(buffer.str(), file, options);
+  return load_case_text(read_case_bytes(file), file, options);
 }
 
 Case load_case_text(const std::string& text, const std::string& file, const CaseLoadOptions& options) {
@@ -136,6 +133,10 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   Case c;
   c.file = file;
   c.name = root.text("name", std::filesystem::path(file).stem().string());
+  if (const std::string problem = run_name_problem(c.name); !problem.empty())
+    root.fail(root.has("name") ? "name" : "",
+              (root.has("name") ? "" : "the run's name, from the file's name, ") + problem +
+                  (root.has("name") ? "" : "; give name = \"...\""));
   Model& model = c.model;
 
   Material material;

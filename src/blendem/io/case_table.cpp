@@ -1,8 +1,13 @@
 #include "blendem/io/case_table.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "blendem/core/user_text.hpp"
+
+namespace fs = std::filesystem;
 
 namespace blendem {
 
@@ -18,7 +23,7 @@ std::string CaseTable::where(const toml::node* n) const {
 void CaseTable::fail(const std::string& key, const std::string& problem) const {
   const toml::node* n = key.empty() ? nullptr : table_.get(key);
   const std::string name = key.empty() ? (path_.empty() ? std::string("(top level)") : path_) : full_key(key);
-  throw InputError(where(n) + ": " + name + ": " + problem);
+  throw InputError(where(n) + ": " + shortened(name) + ": " + problem);
 }
 
 const toml::node* CaseTable::node(const std::string& key) {
@@ -35,7 +40,7 @@ double CaseTable::to_quantity(const toml::node& n, const std::string& key, Dimen
     auto q = parse_quantity(*n.value<std::string>(), error);
     if (!q) fail(key, error);
     if (!dimension_accepts(dimension, q->dimension))
-      fail(key, "unit of the wrong dimension: '" + *n.value<std::string>() + "' is " + to_string(q->dimension) +
+      fail(key, "unit of the wrong dimension: " + in_quotes(*n.value<std::string>()) + " is " + to_string(q->dimension) +
                     ", expected " + to_string(dimension));
     value = q->value_si;
   } else {
@@ -117,7 +122,7 @@ std::string CaseTable::choice(const std::string& key, const std::string& fallbac
     if (a == v) return v;
   std::string list;
   for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
-  fail(key, "'" + v + "' is not one of " + list);
+  fail(key, in_quotes(v) + " is not one of " + list);
 }
 
 std::optional<Vec3> CaseTable::optional_vector(const std::string& key, Dimension dimension) {
@@ -170,18 +175,31 @@ void CaseTable::finish() const {
     const std::string k(key.str());
     if (!read_.count(k)) {
       const std::string name = full_key(k);
-      throw InputError(where(&value) + ": " + name + ": unknown key (see cases/reference.toml for every key)");
+      throw InputError(where(&value) + ": " + shortened(name) + ": unknown key (see cases/reference.toml for every key)");
     }
   }
 }
 
-toml::table parse_case_file(const std::string& file) {
+std::string read_case_bytes(const std::string& file) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(file, ec);
+  if (status.type() == fs::file_type::not_found) throw InputError(file + ": no such case file");
+  if (status.type() == fs::file_type::directory) throw InputError(file + ": is a folder, not a case file");
+  if (!ec && status.type() != fs::file_type::regular)
+    throw InputError(file + ": is not a regular file (a device, a pipe or a socket); give a case file");
+  const auto size = fs::file_size(file, ec);
+  if (!ec && size > kMaxCaseFileBytes)
+    throw InputError(file + ": is " + std::to_string(size) + " bytes; a case file has at most " +
+                     std::to_string(kMaxCaseFileBytes) + " (the meshes and beds it names are files of their own)");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open the case file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_case_text(buffer.str(), file);
+  std::string text(static_cast<std::size_t>(ec ? 0 : size), '\0');
+  if (!in.read(text.data(), static_cast<std::streamsize>(text.size())) || in.peek() != EOF)
+    throw InputError(file + ": cannot read the case file whole");
+  return text;
 }
+
+toml::table parse_case_file(const std::string& file) { return parse_case_text(read_case_bytes(file), file); }
 
 toml::table parse_case_text(const std::string& text, const std::string& file) {
   if (text.find('\0') != std::string::npos) throw InputError(file + ": not a text file (it holds NUL bytes)");

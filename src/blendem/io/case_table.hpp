@@ -2,6 +2,7 @@
 // Checked access to one table of a case file. Every read names its key, its
 // unit and its range; `finish` rejects any key that nobody read (a typo).
 // Errors are InputError with "FILE:LINE: section.key: problem".
+#include <cstdint>
 #include <optional>
 #include <set>
 #include <string>
@@ -65,6 +66,11 @@ class CaseTable {
   std::set<std::string> read_;
 };
 
+// A case file is text of at most this size; a larger one is refused before
+// it is read (a folder, a device or a pipe in its place, too).
+inline constexpr std::uintmax_t kMaxCaseFileBytes = 4u << 20;
+// The bytes of a case (or study) file, with those checks.
+std::string read_case_bytes(const std::string& file);
 // Parses a case file; syntax errors become InputError with file and line.
 toml::table parse_case_file(const std::string& file);
 // The same for text already read; `file` names it in messages.

@@ -12,7 +12,7 @@
 namespace blendem {
 namespace {
 
-std::string quoted(const std::string& s) {
+std::string in_quotes(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
     if (c == '"' || c == '\\') out += '\\';
@@ -77,7 +77,7 @@ void render_script(const std::string& dir, const std::string& name, const std::s
   s << "  if (kind eq \"png\") { set terminal pngcairo size " << width << "," << height
     << " enhanced font \"sans,10\" } else { set terminal svg size " << width << "," << height
     << " enhanced font \"sans,10\" background rgb \"white\" }\n";
-  s << "  set output " << quoted(name) << ".\".\".kind\n";
+  s << "  set output " << in_quotes(name) << ".\".\".kind\n";
   s << body;
   s << "\n  unset multiplot\n  set output\n}\n";
   const std::string script = name + ".gp";
@@ -99,15 +99,15 @@ void render_figure(const std::string& dir, const Figure& f) {
   for (const PlotPanel& p : f.panels) {
     s << "  reset\n  set datafile missing NaN\n  set grid\n  set key top left\n";
     // noenhanced: case names hold underscores, which would become subscripts.
-    s << "  set title " << quoted(p.title) << " noenhanced\n  set xlabel " << quoted(p.xlabel) << "\n  set ylabel "
-      << quoted(p.ylabel) << "\n";
+    s << "  set title " << in_quotes(p.title) << " noenhanced\n  set xlabel " << in_quotes(p.xlabel) << "\n  set ylabel "
+      << in_quotes(p.ylabel) << "\n";
     s << (p.log_x ? "  set logscale x\n" : "  unset logscale x\n");
     if (!p.extra.empty()) s << "  " << p.extra << "\n";
     s << "  plot ";
     for (std::size_t k = 0; k < p.lines.size(); ++k) {
       const PlotLine& l = p.lines[k];
-      s << (k ? ", \\\n       " : "") << quoted(l.data) << " using " << l.using_ << " with " << l.style
-        << " lw 2 title " << quoted(l.title) << " noenhanced";
+      s << (k ? ", \\\n       " : "") << in_quotes(l.data) << " using " << l.using_ << " with " << l.style
+        << " lw 2 title " << in_quotes(l.title) << " noenhanced";
     }
     if (p.lines.empty()) s << "NaN notitle";
     s << "\n";

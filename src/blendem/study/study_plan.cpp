@@ -2,11 +2,13 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 #include <sstream>
 
 #include "blendem/core/input_error.hpp"
+#include "blendem/core/user_text.hpp"
 #include "blendem/io/case_table.hpp"
 
 namespace fs = std::filesystem;
@@ -113,12 +115,16 @@ StudyPlan read_study(const std::string& file) {
   StudyPlan plan;
   plan.file = file;
   plan.name = root.text("name", fs::path(file).stem().string());
+  if (const std::string problem = run_name_problem(plan.name); !problem.empty())
+    root.fail(root.has("name") ? "name" : "",
+              (root.has("name") ? "" : "the study's name, from the file's name, ") + problem +
+                  (root.has("name") ? "" : "; give name = \"...\""));
   plan.parallel = static_cast<int>(root.integer("parallel", 1, 1, 256));
   plan.threads = static_cast<int>(root.integer("threads", 1, 1, 4096));
   const fs::path dir = fs::absolute(fs::path(file)).parent_path();
   std::set<std::string> names;
   auto add = [&](StudyCase c, const std::string& key) {
-    if (!names.insert(c.name).second) root.fail(key, "two cases are named '" + c.name + "'; names must be unique");
+    if (!names.insert(c.name).second) root.fail(key, "two cases are named " + in_quotes(c.name) + "; names must be unique");
     plan.cases.push_back(std::move(c));
   };
 
@@ -157,6 +163,21 @@ StudyPlan read_study(const std::string& file) {
       blocks.push_back(b);
     }
     if (blocks.empty()) root.fail("matrix", "must be a table of key = [values]");
+    // Counted before any is built: a matrix of a few long arrays multiplies
+    // out to more cases than anyone could run.
+    std::size_t count = plan.cases.size();
+    for (const toml::table* matrix : blocks) {
+      std::size_t combinations = 1;
+      for (const auto& [key, node] : *matrix) {
+        const toml::array* values = node.as_array();
+        const std::size_t n = values ? values->size() : 1;
+        combinations = n > 0 && combinations > kMaxStudyCases / n ? kMaxStudyCases + 1 : combinations * n;
+      }
+      count = std::min(count + combinations, kMaxStudyCases + 1);
+    }
+    if (count > kMaxStudyCases)
+      root.fail("matrix", "expands to more than " + std::to_string(kMaxStudyCases) +
+                              " cases; a study has at most that many (split it into several studies)");
     const std::string base_name = base_table["name"].value_or(base.stem().string());
     for (const toml::table* matrix : blocks) {
       if (matrix->empty()) root.fail("matrix", "must be a table of key = [values]");

@@ -2,6 +2,7 @@
 // A study file (STUDY.toml) turned into the list of cases to run: explicit case
 // files, and/or a matrix of values for any case keys over a base case (every
 // combination). Each matrix case is written out as a case file of its own.
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,10 @@ struct StudyPlan {
   int threads = 1;    // OpenMP threads of each case
   std::vector<StudyCase> cases;
 };
+
+// A study expands to at most this many cases; more is refused before any
+// file is written (split it into several studies).
+inline constexpr std::size_t kMaxStudyCases = 1000;
 
 // Reads and checks the study file. Throws InputError naming the file, line and key.
 StudyPlan read_study(const std::string& file);
