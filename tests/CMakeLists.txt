@@ -14,7 +14,10 @@ target_link_libraries(blendem_tests PRIVATE blendem_lib GTest::gtest_main)
 # processes keep busy wait a time slice at each barrier: a determinism test of
 # 0.8 s alone took 224 s beside two busy loops, and 6.8 s with passive waits.
 set(BLENDEM_TEST_ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
-gtest_discover_tests(blendem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${BLENDEM_TEST_ENVIRONMENT}")
+# gtest_discover_tests splits a list value into arguments (CMake 3.25), so its
+# tests get the two variables as two properties of one value each.
+set(BLENDEM_GTEST_ENVIRONMENT ENVIRONMENT "OMP_NUM_THREADS=1" ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:passive")
+gtest_discover_tests(blendem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ${BLENDEM_GTEST_ENVIRONMENT})
 
 # The command-line tests run the built executable.
 file(GLOB BLENDEM_CLI_TEST_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
@@ -24,7 +27,7 @@ target_link_libraries(blendem_cli_tests PRIVATE GTest::gtest_main blendem_lib)
 target_compile_definitions(blendem_cli_tests PRIVATE BLENDEM_EXE="$<TARGET_FILE:blendem>"
                                                      BLENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(blendem_cli_tests blendem)
-gtest_discover_tests(blendem_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${BLENDEM_TEST_ENVIRONMENT}")
+gtest_discover_tests(blendem_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ${BLENDEM_GTEST_ENVIRONMENT})
 
 # VTK's own reader checks the .vtp/.pvd output (Debian's python3-vtk9).
 add_test(NAME vtk_read_back

@@ -141,4 +141,54 @@ TEST_F(MeshCase, SdfCommandBakesAndExportsVdb) {
   expect_one_line_error(run("sdf " + (dir / "mixer" / "blade.stl").string() + " --side above --out x.sdf"), "--side");
 }
 
+// An ASCII STL of a cube of side `a` at `x0` along x (both in the file's unit).
+std::string ascii_cube(double a, double x0) {
+  const double v[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+  const int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                        {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  std::string s = "solid cube\n";
+  for (const auto& t : f) {
+    s += "facet normal 0 0 0\nouter loop\n";
+    for (int k : t)
+      s += "vertex " + std::to_string(x0 + a * v[k][0]) + " " + std::to_string(a * v[k][1]) + " " +
+           std::to_string(a * v[k][2]) + "\n";
+    s += "endloop\nendfacet\n";
+  }
+  return s + "endsolid cube\n";
+}
+
+TEST_F(MeshCase, AMeshFarOutsideEveryContainerIsWarnedOfByName) {
+  make_mixer();
+  write("far.stl", ascii_cube(10, 5000));  // 10 mm, 5 m away along x
+  const std::string extra_body = "[[body]]\nname = \"stray\"\nmesh = \"far.stl\"\nunit = \"mm\"\n";
+  const fs::path c = write("far.toml", mixer_case("mixer/casing.stl", "mixer/blade.stl") + extra_body);
+  const Outcome o = run("check " + c.string());
+  EXPECT_EQ(o.code, 0) << o.err;
+  const std::string all = o.out + o.err;
+  EXPECT_NE(all.find("far.stl (body 'stray') lies 4."), std::string::npos) << all;
+  // The casing's box does not hold it, so there is no container (auto side) either.
+  EXPECT_NE(all.find("m away from every other body"), std::string::npos) << all;
+  EXPECT_NE(all.find("no casing is taken as the container"), std::string::npos) << all;
+  // A container given as such: measured from it.
+  const fs::path given = write("given.toml", mixer_case("mixer/casing.stl", "mixer/blade.stl", "container = true\n") +
+                                               extra_body);
+  const Outcome g = run("check " + given.string());
+  EXPECT_NE((g.out + g.err).find("m outside every container"), std::string::npos) << g.out + g.err;
+  // Beside the casing, no word of it.
+  write("near.stl", ascii_cube(10, 0));
+  const std::string near_body = "[[body]]\nname = \"inside\"\nmesh = \"near.stl\"\nunit = \"mm\"\n";
+  const Outcome n = run("check " + write("near.toml", mixer_case("mixer/casing.stl", "mixer/blade.stl") + near_body).string());
+  EXPECT_EQ((n.out + n.err).find(" lies "), std::string::npos) << n.out + n.err;
+}
+
+TEST_F(MeshCase, AClosedMeshOfNoVolumeIsRefused) {
+  make_mixer();
+  write("sheet.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 10 0 0\nvertex 0 10 0\n"
+                     "endloop\nendfacet\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 10 0\n"
+                     "vertex 10 0 0\nendloop\nendfacet\nendsolid s\n");
+  const std::string body = "[[body]]\nname = \"flat\"\nmesh = \"sheet.stl\"\nunit = \"mm\"\n";
+  const fs::path c = write("flat.toml", mixer_case("mixer/casing.stl", "mixer/blade.stl") + body);
+  expect_one_line_error(run("check " + c.string()), "sheet.stl: the mesh encloses no volume");
+}
+
 }  // namespace

@@ -116,5 +116,32 @@ TEST(StlReader, TruncatedEmptyAndGarbageFilesAreRefused) {
   EXPECT_NE(message_of(temp("missing.stl")).find("cannot open"), std::string::npos);
 }
 
+TEST(StlReader, AClosedMeshThatEnclosesNothingIsRefused) {
+  // One triangle and its copy facing the other way: every edge is shared by
+  // two triangles that agree, and there is no inside.
+  TriangleMesh sheet;
+  sheet.vertices = {{0, 0, 0}, {0.02, 0, 0}, {0, 0.02, 0}};
+  sheet.faces = {{0, 1, 2}, {0, 2, 1}};
+  const std::string path = temp("sheet.stl");
+  write_stl_binary(path, sheet, 1000);
+  EXPECT_NE(message_of(path).find("encloses no volume"), std::string::npos) << message_of(path);
+  // A thin plate is a solid: 20 mm square, 0.1 mm thick.
+  TriangleMesh plate = cube(0.02);
+  for (Vec3& v : plate.vertices) v.z *= 0.005;
+  write_stl_binary(temp("plate.stl"), plate, 1000);
+  EXPECT_EQ(message_of(temp("plate.stl")), "");
+}
+
+TEST(StlReader, AFolderADeviceOrAnOversizedFileAsTheMeshIsRefused) {
+  EXPECT_NE(message_of(fs::temp_directory_path().string()).find("is a folder, not a mesh"), std::string::npos);
+  EXPECT_NE(message_of("/dev/zero").find("not a regular file"), std::string::npos) << message_of("/dev/zero");
+  // A sparse file: the size is refused before a byte is read.
+  const std::string huge = temp("huge.stl");
+  std::ofstream(huge).close();
+  fs::resize_file(huge, kMaxMeshFileBytes + 1);
+  EXPECT_NE(message_of(huge).find("a mesh file has at most 500000084"), std::string::npos) << message_of(huge);
+  fs::remove(huge);
+}
+
 }  // namespace
 }  // namespace blendem

@@ -129,15 +129,14 @@ int study_command(const StudyOptions& options) {
     std::fprintf(stderr, "blendem: error: %s\n", e.what());
     return kExitBadInput;
   }
+  // One study at a time in a folder (each case's run locks its own folder
+  // too); a held folder is refused before anything is written into it.
   std::error_code ec;
-  fs::create_directories(out / "cases", ec);
-  fs::create_directories(out / "logs", ec);
-  if (ec) {
-    std::fprintf(stderr, "blendem: error: %s: cannot create the study folder: %s\n", out.c_str(), ec.message().c_str());
-    return kExitBadInput;
-  }
-  // One study at a time in a folder (each case's run locks its own folder too).
   try {
+    if (fs::is_directory(out, ec)) lock_folder_if_locked(out.string());
+    fs::create_directories(out / "cases", ec);
+    fs::create_directories(out / "logs", ec);
+    if (ec) throw InputError(out.string() + ": cannot create the study folder: " + ec.message());
     lock_folder(out.string());
   } catch (const InputError& e) {
     std::fprintf(stderr, "blendem: error: %s\n", e.what());

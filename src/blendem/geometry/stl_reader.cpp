@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
@@ -104,6 +105,15 @@ TriangleMesh read_ascii(const std::string& path, const std::string& text, double
 }  // namespace
 
 TriangleMesh read_stl(const std::string& path, double metres_per_unit) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::directory) throw InputError(path + ": is a folder, not a mesh");
+  if (!ec && status.type() != std::filesystem::file_type::regular && std::filesystem::exists(status))
+    throw InputError(path + ": is not a regular file (a device, a pipe or a socket); give an STL file");
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxMeshFileBytes)
+    throw InputError(path + ": is " + std::to_string(size) + " bytes; a mesh file has at most " +
+                     std::to_string(kMaxMeshFileBytes) + " (" + std::to_string(kMaxMeshFileBytes / 50) +
+                     " binary triangles: a wall needs far fewer; decimate it in the CAD export)");
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path + ": cannot open the mesh");
   std::stringstream buffer;
@@ -153,6 +163,15 @@ TriangleMesh load_wall_mesh(const std::string& path, double metres_per_unit, con
     throw InputError(path + ": inconsistent orientation: " + std::to_string(r.inconsistent_edges) +
                      " edges join triangles that face opposite ways (flipped triangles)");
   if (r.inside_out) throw InputError(path + ": every triangle faces inwards (negative volume); flip the mesh");
+  // Closed and consistent, yet enclosing nothing: a sheet folded onto itself
+  // or two copies of one surface back to back, with no inside to keep beads in or out.
+  if (mesh.volume() <= kFlatMeshVolume * size * size * size) {
+    std::ostringstream out;
+    out.precision(3);
+    out << path << ": the mesh encloses no volume (" << mesh.volume() << " m³ within a box " << size
+        << " m across): a wall mesh must be the surface of a solid";
+    throw InputError(out.str());
+  }
   return mesh;
 }
 

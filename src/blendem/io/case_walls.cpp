@@ -2,8 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
+#include "blendem/core/user_text.hpp"
 #include "blendem/geometry/ribbon_mixer.hpp"
 #include "blendem/geometry/stl_reader.hpp"
 #include "blendem/io/sdf_file.hpp"
@@ -59,12 +63,13 @@ void read_mesh_body(CaseTable& t, const WallContext& ctx, Model& model, std::vec
   const std::string unit = t.text("unit", "mm");
   std::string error;
   const auto scale = parse_quantity("1 " + unit, error);
-  if (!scale || scale->dimension != dim::length) t.fail("unit", "not a length unit: \"" + unit + "\"");
+  if (!scale || scale->dimension != dim::length) t.fail("unit", "not a length unit: " + in_quotes(unit));
   if (t.has("shape")) t.fail("shape", "a mesh body has no [[body.shape]]; give either mesh or shapes");
   PendingMesh p;
   p.mesh = load_wall_mesh(path.string(), scale->value_si, unit);
   p.side = t.choice("side", "auto", {"auto", "inside", "outside"});
   p.table = t.path();
+  p.file = path.string();
   read_grid_settings(t, ctx, p);
   p.body = add_grid_body(model, name, p.mesh);
   p.shape = model.bodies[p.body].first_shape;
@@ -157,6 +162,38 @@ void bake_pending_meshes(std::vector<PendingMesh>& pending, const WallContext& c
     spdlog::info("body '{}': SDF grid {} ({} bricks, {:.1f} MB, spacing {:.4g} mm)", body.name,
                  grid.from_cache ? "read from the cache" : "baked", grid.grid->stored_bricks(),
                  grid.grid->bytes() / 1e6, p.spacing * 1e3);
+  }
+  warn_of_meshes_far_away(pending, model);
+}
+
+double box_gap(const Body& a, const Body& b) {
+  const auto gap = [](double lo_a, double hi_a, double lo_b, double hi_b) {
+    return std::max({0.0, lo_b - hi_a, lo_a - hi_b});
+  };
+  const Vec3 d{gap(a.bounds_min.x, a.bounds_max.x, b.bounds_min.x, b.bounds_max.x),
+               gap(a.bounds_min.y, a.bounds_max.y, b.bounds_min.y, b.bounds_max.y),
+               gap(a.bounds_min.z, a.bounds_max.z, b.bounds_min.z, b.bounds_max.z)};
+  return norm(d);
+}
+
+void warn_of_meshes_far_away(const std::vector<PendingMesh>& pending, const Model& model) {
+  bool containers = false;
+  for (const Body& c : model.bodies) containers = containers || c.is_container;
+  for (const PendingMesh& p : pending) {
+    const Body& body = model.bodies[p.body];
+    if (body.is_container) continue;
+    // Measured from the containers, or where there is none (a casing that
+    // does not hold this body is not taken as one) from every other body.
+    double nearest = std::numeric_limits<double>::infinity();
+    for (unsigned b = 0; b < model.bodies.size(); ++b)
+      if (b != p.body && (model.bodies[b].is_container || !containers))
+        nearest = std::min(nearest, box_gap(model.bodies[b], body));
+    if (!std::isfinite(nearest) || nearest <= 0) continue;
+    spdlog::warn("{}: the mesh {} (body '{}') lies {:.3g} m {}: no bead can touch it and the domain grows to hold "
+                 "it (a slower run){}; are its unit and position right?",
+                 p.table, p.file, body.name, nearest,
+                 containers ? "outside every container" : "away from every other body",
+                 containers ? "" : ", and no casing is taken as the container around it");
   }
 }
 

@@ -27,7 +27,13 @@ struct PendingMesh {
   bool container_given = false;
   double spacing = 0, band = 0;
   std::string table;      // for messages
+  std::string file;       // the mesh file read
 };
+
+// The distance between two bodies' bounding boxes (0 where they overlap).
+double box_gap(const Body& a, const Body& b);
+// Warns (log) of each solid mesh whose box is away from every container's.
+void warn_of_meshes_far_away(const std::vector<PendingMesh>& pending, const Model& model);
 
 // [body.rotation] of any body: axis_point, axis, speed, ramp, start.
 void read_rotation(CaseTable& r, RotationMotion& motion);
