@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // payload itself is what gets exercised.
     std::uint64_t case_hash = 0;
     if (size >= 24) std::memcpy(&case_hash, data + 16, 8);
-    blendem::read_checkpoint(path, case_hash, state);
+    blendem::read_checkpoint(path, case_hash, "", state);
   } catch (const blendem::InputError&) {
   }
   try {

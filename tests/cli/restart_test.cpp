@@ -177,4 +177,70 @@ TEST_F(Restart, RefusesACheckpointOfAnotherCaseOrAGarbledOne) {
   expect_refusal(run("run -q --resume " + (dir / "nowhere").string()), "not a blendem run folder");
 }
 
+// A resume continues the folder it is in: the checkpoint records what the
+// folder's outputs held when it was written, and a folder that does not hold
+// that is refused with the reason, before anything in it is touched.
+TEST_F(Restart, ALaterCheckpointOfTheSameCaseCopiedInIsRefused) {
+  const fs::path early = dir / "early", late = dir / "late";
+  ASSERT_EQ(run("run " + case_file.string() + " -q --stop-at-step 500 --out " + early.string()), 3);
+  ASSERT_EQ(run("run " + case_file.string() + " -q --stop-at-step 1600 --out " + late.string()), 3);
+  const std::string series = read_all(early / "series.csv"), own = read_all(early / "checkpoint.bin");
+  fs::copy_file(late / "checkpoint.bin", early / "checkpoint.bin", fs::copy_options::overwrite_existing);
+  expect_refusal(run("run -q --resume " + early.string()), "series.csv holds");
+  EXPECT_NE(last_stderr.find("(case 'reference', step 1600"), std::string::npos) << last_stderr;
+  EXPECT_NE(last_stderr.find("came from another run"), std::string::npos) << last_stderr;
+  EXPECT_EQ(read_all(early / "series.csv"), series) << "the refused resume changed the series";
+  // Its own checkpoint back: it continues, and ends as the straight run.
+  std::ofstream(early / "checkpoint.bin", std::ios::binary) << own;
+  ASSERT_EQ(run("run -q --resume " + early.string()), 0) << last_stderr;
+  expect_same_end(early);
+}
+
+TEST_F(Restart, AnotherCasesCaseAndCheckpointSwappedInAreRefusedByTheCasesName) {
+  std::string text = read_all(case_file);
+  text.replace(text.find("name = \"reference\""), 18, "name = \"other\"");
+  text.replace(text.find("friction = 0.3"), 14, "friction = 0.5");
+  const fs::path other_case = dir / "other.toml";
+  std::ofstream(other_case) << text;
+  const fs::path mine = dir / "mine", other = dir / "other";
+  // Stopped after the first contacts (at 7 ms), where the two runs' series differ.
+  ASSERT_EQ(run("run " + case_file.string() + " -q --stop-at-step 1500 --out " + mine.string()), 3);
+  ASSERT_EQ(run("run " + other_case.string() + " -q --stop-at-step 1500 --out " + other.string()), 3);
+  const std::string series = read_all(mine / "series.csv");
+  // Its checkpoint alone: refused as another case's, by name.
+  fs::copy_file(other / "checkpoint.bin", mine / "checkpoint.bin", fs::copy_options::overwrite_existing);
+  expect_refusal(run("run -q --resume " + mine.string()), "the checkpoint is of case 'other'");
+  EXPECT_NE(last_stderr.find("the case.toml beside it is of case 'reference'"), std::string::npos) << last_stderr;
+  // Its case.toml too: the case and the checkpoint agree, the folder's outputs do not.
+  fs::copy_file(other / "case.toml", mine / "case.toml", fs::copy_options::overwrite_existing);
+  expect_refusal(run("run -q --resume " + mine.string()), "(case 'other', step 1500");
+  EXPECT_NE(last_stderr.find("came from another run"), std::string::npos) << last_stderr;
+  EXPECT_EQ(read_all(mine / "series.csv"), series) << "the refused resume changed the series";
+}
+
+TEST_F(Restart, AFolderWhoseLabelsOrSnapshotsAreAnotherRunsIsRefused) {
+  const fs::path out = dir / "labels";
+  ASSERT_EQ(run("run " + case_file.string() + " -q --stop-at-step 500 --out " + out.string()), 3);
+  std::string labels = read_all(out / "labels.bin");
+  labels[labels.size() - 1] ^= 1;
+  std::ofstream(out / "labels.bin", std::ios::binary) << labels;
+  expect_refusal(run("run -q --resume " + out.string()), "labels.bin is not the one of the run");
+  labels[labels.size() - 1] ^= 1;
+  std::ofstream(out / "labels.bin", std::ios::binary) << labels;
+  fs::remove(out / "snapshots" / "snapshot_000000000.bin");
+  expect_refusal(run("run -q --resume " + out.string()), "snapshots/ holds 1 snapshot files up to the checkpoint's step, and the run that wrote checkpoint.bin (case 'reference', step 500, t = 0.005 s) had written 2");
+}
+
+TEST_F(Restart, ACaseNamedAfterItsFileKeepsItsNameWhenResumed) {
+  std::string text = read_all(case_file);
+  text.replace(text.find("name = \"reference\""), 18, "# no name");
+  const fs::path file = dir / "named_by_file.toml";
+  std::ofstream(file) << text;
+  const fs::path out = dir / "by_file";
+  ASSERT_EQ(run("run " + file.string() + " -q --stop-at-step 300 --out " + out.string()), 3);
+  ASSERT_EQ(run("run -q --resume " + out.string()), 0) << last_stderr;
+  EXPECT_NE(read_all(out / "summary.json").find("\"case\": \"named_by_file\""), std::string::npos)
+      << read_all(out / "summary.json");
+}
+
 }  // namespace

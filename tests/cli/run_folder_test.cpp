@@ -13,8 +13,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <iterator>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -68,7 +68,8 @@ class RunFolder : public ::testing::Test {
 
   Outcome run(const std::string& args, const std::string& env = "") const {
     const std::string errfile = (top / "stderr.txt").string();
-    const std::string cmd = "cd '" + work.string() + "' && " + env + " " + kExe + " " + args + " >/dev/null 2>" + errfile;
+    const std::string cmd =
+        "cd '" + work.string() + "' && " + env + " " + kExe + " " + args + " >/dev/null 2>" + errfile;
     const int status = std::system(cmd.c_str());
     Outcome o;
     o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -106,8 +107,8 @@ class RunFolder : public ::testing::Test {
 };
 
 TEST_F(RunFolder, ANameThatIsAPathOrNoNameIsRefused) {
-  for (const std::string name : {"../../x", "a/b", "/tmp/x", "", ".", "..", ".hidden", "-rf", "two words",
-                                 "tab\\t", "bell\\u0007", "caf\\u00e9"}) {
+  for (const std::string name : {"../../x", "a/b", "/tmp/x", "", ".", "..", ".hidden", "-rf", "two words", "tab\\t",
+                                 "bell\\u0007", "caf\\u00e9"}) {
     SCOPED_TRACE(name);
     expect_refused(with_name(name), "name");
   }
@@ -185,6 +186,33 @@ TEST_F(RunFolder, ThreadsFarBeyondTheCoresAreRefusedBeforeAnythingIsWritten) {
   write("study.toml", "name = \"s\"\nthreads = 4096\ncases = [\"case.toml\"]\n");
   expect_one_line(run("study study.toml"), "threads = 4096: more than 4 threads per core");
   EXPECT_FALSE(fs::exists(work / "out"));
+}
+
+TEST_F(RunFolder, ACaseThatCannotFitInMemoryIsRefusedWithBothFigures) {
+  // 200 000 beads on a machine of 100 MB (the figure injected for the test).
+  const std::string env = "BLENDEM_TEST_MEMORY_BYTES=100000000";
+  const std::string text = edited("count = 500", "count = 200000");
+  write("case.toml", text);
+  Outcome o = run("check case.toml", env);
+  expect_one_line(o, "the case needs about 200 MB (200000 beads 200 MB");
+  EXPECT_NE(o.err.find("this machine has 100 MB"), std::string::npos) << o.err;
+  expect_one_line(run("run case.toml -q", env), "the case needs about 200 MB");
+  EXPECT_FALSE(fs::exists(work / "out"));
+  // The same case where it fits is only described.
+  write("small.toml", read_all(kReference));
+  const std::string out = (top / "check.txt").string();
+  EXPECT_EQ(std::system(("cd '" + work.string() + "' && " + env + " " + kExe + " check small.toml > " + out).c_str()),
+            0);
+  EXPECT_NE(read_all(out).find("memory             about 0.5"), std::string::npos) << read_all(out);
+  EXPECT_NE(read_all(out).find("this machine has 100 MB"), std::string::npos) << read_all(out);
+}
+
+TEST_F(RunFolder, APlacementRegionOfBillionsOfSitesIsRefusedBeforeItIsBuilt) {
+  // One bead, a 2 m region: the whole lattice would be 10⁹ sites.
+  std::string text = edited("count = 500", "count = 1");
+  text.replace(text.find("region_min = [0.001, 0.001, 0.001]"), 34, "region_min = [-1, -1, -1]");
+  text.replace(text.find("region_max = [0.019, 0.03, 0.019]"), 33, "region_max = [1, 1, 1]");
+  expect_refused(text, "lattice sites; at most 200000000 are searched");
 }
 
 // A run of the reference case that stops itself (SIGSTOP) once it has stepped

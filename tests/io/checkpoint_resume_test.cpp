@@ -51,7 +51,7 @@ TEST(CheckpointResume, TheListIsLaidOutAsItsBuildLaidItAndTheStepsThatFollowAreB
     const NeighborList& list = state.neighbors;
     write_checkpoint(file.string(), state, 42);
     State again;
-    read_checkpoint(file.string(), 42, again);
+    read_checkpoint(file.string(), 42, "", again);
     resume(model, again);
     EXPECT_EQ(again.neighbors.lane_row, list.lane_row) << "moment " << moment;
     EXPECT_EQ(again.neighbors.touch_width, list.touch_width) << "moment " << moment;

@@ -164,7 +164,7 @@ TEST(RotatingPaddle, AResumedRunIsTheStraightRunBitForBit) {
                                        ("blendem_paddle_" + std::to_string(::getpid()) + ".bin");
     write_checkpoint(file.string(), state, 7);
     State again;
-    read_checkpoint(file.string(), 7, again);
+    read_checkpoint(file.string(), 7, "", again);
     std::filesystem::remove(file);
     resume(model, again);
     advance(model, state, 300);

@@ -38,7 +38,7 @@ ReferenceBed bed_from_run(const std::string& dir) {
   Case c = load_case(case_copy, load);
   ReferenceBed bed;
   bed.model = c.model;
-  read_checkpoint((fs::path(dir) / "checkpoint.bin").string(), file_content_hash(case_copy), bed.state);
+  read_checkpoint((fs::path(dir) / "checkpoint.bin").string(), file_content_hash(case_copy), c.name, bed.state);
   try {
     resume(bed.model, bed.state);
   } catch (const std::invalid_argument& e) {

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "blendem/app/commands.hpp"
+#include "blendem/app/memory_estimate.hpp"
 #include "blendem/contact/damping.hpp"
 #include "blendem/core/constants.hpp"
 #include "blendem/core/input_error.hpp"
@@ -106,6 +107,19 @@ int check_command(const std::string& case_file) {
       100 * layers * mass * g / k / m.diameter);
   std::printf("neighbor skin      %.4g mm, re-sort every %u rebuilds\n", model.neighbor.skin * 1e3,
               model.neighbor.resort_every);
+  const MemoryEstimate memory = estimate_memory(c);
+  const std::uint64_t machine = machine_memory_bytes();
+  std::printf("memory             about %s at the peak (beads %s, cells %s, SDF grids %s); this machine has %s\n",
+              memory_text(memory.total()).c_str(), memory_text(memory.beads).c_str(),
+              memory_text(memory.cells).c_str(), memory_text(memory.grids).c_str(),
+              machine ? memory_text(static_cast<double>(machine)).c_str() : "an unknown amount");
+  std::fflush(stdout);
+  try {
+    check_memory_fits(c);  // as `run` refuses it
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "blendem: error: %s\n", e.what());
+    return kExitBadInput;
+  }
   return kExitOk;
 }
 

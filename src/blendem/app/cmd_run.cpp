@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "blendem/app/commands.hpp"
 #include "blendem/app/folder_lock.hpp"
+#include "blendem/app/memory_estimate.hpp"
 #include "blendem/app/run_loop.hpp"
 #include "blendem/fill/coarsen.hpp"
 #include "blendem/fill/placement.hpp"
@@ -81,6 +83,7 @@ State bed_from_snapshot(const Case& c) {
 RunSetup start_new(const RunOptions& options) {
   RunSetup s;
   s.run_case = load_case(options.case_file);
+  check_memory_fits(s.run_case);
   s.out_dir = options.out_dir.empty() ? (fs::path("out") / s.run_case.name).string() : options.out_dir;
   if (!s.run_case.fill_bed.empty()) {
     s.state = bed_from_snapshot(s.run_case);
@@ -120,8 +123,23 @@ RunSetup start_resumed(const RunOptions& options) {
   CaseLoadOptions load;
   load.mesh_dir = (fs::path(s.out_dir) / "meshes").string();
   s.run_case = load_case(case_copy, load);
+  check_memory_fits(s.run_case);
   s.case_hash = file_content_hash(case_copy);
-  read_checkpoint((fs::path(s.out_dir) / "checkpoint.bin").string(), s.case_hash, s.state);
+  const std::string checkpoint = (fs::path(s.out_dir) / "checkpoint.bin").string();
+  const std::optional<FolderRecord> record =
+      read_checkpoint(checkpoint, s.case_hash, s.run_case.name_given ? s.run_case.name : "", s.state);
+  // A case without a name key was named after its file, which the folder's copy is not.
+  if (record && !s.run_case.name_given) s.run_case.name = record->case_name;
+  // The folder's outputs must be those of the run that wrote the checkpoint,
+  // up to its step (a checkpoint of version 1 has no record to compare).
+  try {
+    s.record = folder_record_of(s.out_dir, s.run_case, s.state);
+  } catch (const std::runtime_error& e) {
+    throw InputError(s.out_dir + ": cannot continue the run: " + e.what());
+  }
+  if (record)
+    if (const std::string why = folder_mismatch(*record, s.record, s.state); !why.empty())
+      throw InputError(s.out_dir + ": " + why);
   if (s.run_case.analysis.interval > 0) s.labels = read_labels((fs::path(s.out_dir) / "labels.bin").string());
   try {
     resume(s.run_case.model, s.state);

@@ -17,6 +17,7 @@
 #include "blendem/app/progress.hpp"
 #include "blendem/app/signals.hpp"
 #include "blendem/core/core_share.hpp"
+#include "blendem/core/user_text.hpp"
 #include "blendem/core/version.hpp"
 #include "blendem/integrate/step.hpp"
 #include "blendem/core/atomic_file.hpp"
@@ -109,7 +110,59 @@ nlohmann::json summary_of(const RunSetup& s, const std::string& status, const st
   return j;
 }
 
+// The snapshot files in `dir` of steps up to `step`.
+std::uint64_t snapshots_until(const fs::path& dir, std::uint64_t step) {
+  std::uint64_t n = 0;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    unsigned long long at = 0;
+    char rest[8] = {};
+    if (std::sscanf(e.path().filename().c_str(), "snapshot_%llu.bi%1s", &at, rest) == 2 && at <= step) ++n;
+  }
+  return n;
+}
+
+std::uint64_t labels_hash(const fs::path& file) { return fs::exists(file) ? file_content_hash(file.string()) : 0; }
+
 }  // namespace
+
+FolderRecord folder_record_of(const std::string& dir, const Case& c, const State& state) {
+  const fs::path out(dir);
+  const double dt = c.model.time_step;
+  FolderRecord r;
+  r.case_name = c.name;
+  r.series = digest_rows_until((out / "series.csv").string(), state.time, dt);
+  if (c.analysis.interval > 0) {
+    r.mixing = digest_rows_until((out / "mixing.csv").string(), state.time, dt);
+    r.surface = digest_rows_until((out / "surface.csv").string(), state.time, dt);
+  }
+  r.labels = labels_hash(out / "labels.bin");
+  r.snapshots = snapshots_until(out / "snapshots", state.step);
+  return r;
+}
+
+std::string folder_mismatch(const FolderRecord& expected, const FolderRecord& found, const State& state) {
+  char at[160];
+  std::snprintf(at, sizeof at, "the run that wrote checkpoint.bin (case %s, step %llu, t = %.6g s)",
+                in_quotes(expected.case_name).c_str(), static_cast<unsigned long long>(state.step), state.time);
+  const std::string from_elsewhere = ": the checkpoint, or the folder's other files, came from another run";
+  auto rows = [&](const char* file, const RowsDigest& e, const RowsDigest& f) -> std::string {
+    if (e == f) return "";
+    if (e.lines != f.lines)
+      return std::string(file) + " holds " + std::to_string(f.lines) + " lines up to the checkpoint's time, and " +
+             at + " had written " + std::to_string(e.lines) + from_elsewhere;
+    return std::string(file) + " is not what " + at + " had written" + from_elsewhere;
+  };
+  for (const std::string& why : {rows("series.csv", expected.series, found.series),
+                                 rows("mixing.csv", expected.mixing, found.mixing),
+                                 rows("surface.csv", expected.surface, found.surface)})
+    if (!why.empty()) return why;
+  if (expected.labels != found.labels) return std::string("labels.bin is not the one of ") + at + from_elsewhere;
+  if (expected.snapshots != found.snapshots)
+    return "snapshots/ holds " + std::to_string(found.snapshots) + " snapshot files up to the checkpoint's step, and " +
+           at + " had written " + std::to_string(expected.snapshots) + from_elsewhere;
+  return "";
+}
 
 int run_loop(RunSetup& s, const RunOptions& options) {
   const Case& c = s.run_case;
@@ -143,8 +196,10 @@ int run_loop(RunSetup& s, const RunOptions& options) {
   // The step of the checkpoint in the folder (a resumed run starts from one).
   std::optional<std::uint64_t> checkpointed;
   if (s.resumed) checkpointed = state.step;
+  // The record of what the folder holds, kept up to date as the run writes.
+  FolderRecord& record = s.record;
   auto write_checkpoint_now = [&] {
-    write_checkpoint(checkpoint, state, s.case_hash);
+    write_checkpoint(checkpoint, state, s.case_hash, record);
     checkpointed = state.step;
   };
   // A guard's stop would come again on a resume (the run is deterministic): no hint then.
@@ -162,6 +217,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
     if (s.resumed && c.output.vtk) vtk_entries = vtk_entries_in(vtk_dir, model, state.step);
     auto snapshot = [&] {
       write_snapshot((out / "snapshots" / snapshot_name(state.step)).string(), state);
+      ++record.snapshots;
       if (!c.output.vtk) return;
       write_vtk_snapshot(vtk_dir, model, c.body_meshes, state, s.labels, vtk_entries);
       write_pvd((out / "series.pvd").string(), vtk_entries);
@@ -170,19 +226,26 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       const double rotations = rotations_at(model, state.time);
       mixing->append(state.time, rotations, mixing_rows(model, state, s.labels, c.analysis));
       surface->append(state.time, rotations, surface_field_of(model, state, c.analysis.surface));
+      record.mixing = mixing->digest(), record.surface = surface->digest();
     };
     if (s.resumed) {
       series = std::make_unique<TimeSeriesWriter>((out / "series.csv").string(), state.time, dt);
       if (analysis_every) {
         mixing = std::make_unique<MixingSeriesWriter>((out / "mixing.csv").string(), state.time, dt);
         surface = std::make_unique<SurfaceSeriesWriter>((out / "surface.csv").string(), state.time, dt);
+        record.mixing = mixing->digest(), record.surface = surface->digest();
       }
+      record.series = series->digest();
       leaks = count_leaks(model, state);
     } else {
+      record = FolderRecord{};
+      record.case_name = c.name;
       series = std::make_unique<TimeSeriesWriter>((out / "series.csv").string(), model);
       s.fill = prepare_bed(c, state, s.out_dir, s.labels);
+      record.labels = labels_hash(out / "labels.bin");
       leaks = count_leaks(model, state);
       series->append(model, state, kinetic_energy(state), leaks);
+      record.series = series->digest();
       snapshot();
       if (analysis_every) {
         mixing = std::make_unique<MixingSeriesWriter>((out / "mixing.csv").string());
@@ -239,6 +302,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
         }
         leaks = count_leaks(model, state);
         series->append(model, state, kinetic_energy(state), leaks);
+      record.series = series->digest();
       }
       if (mixing && (state.step % analysis_every == 0 || state.step == total_steps)) analyse();
       if ((snapshot_every && state.step % snapshot_every == 0) || state.step == total_steps)

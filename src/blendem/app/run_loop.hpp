@@ -10,6 +10,7 @@
 #include "blendem/app/commands.hpp"
 #include "blendem/integrate/state.hpp"
 #include "blendem/io/case_file.hpp"
+#include "blendem/io/checkpoint.hpp"
 
 namespace blendem {
 
@@ -22,7 +23,14 @@ struct RunSetup {
   int threads = 1;
   nlohmann::json fill;          // fill.json: the settled bed's report
   BedLabels labels;             // labels.bin: the classifications of t = 0
+  FolderRecord record;          // what the folder held at the last checkpoint (a resume starts from it)
 };
+
+// What the run folder `dir` holds up to the state's time: each series' rows,
+// the labels, the snapshots. A resume compares it with the checkpoint's record.
+FolderRecord folder_record_of(const std::string& dir, const Case& c, const State& state);
+// Why the folder does not continue from `record` (one line), or "".
+std::string folder_mismatch(const FolderRecord& expected, const FolderRecord& found, const State& state);
 
 int run_loop(RunSetup& setup, const RunOptions& options);
 

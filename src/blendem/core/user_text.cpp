@@ -12,10 +12,14 @@ std::size_t utf8_length(std::string_view text, std::size_t i) {
   const unsigned char b = byte(i);
   std::size_t n = 0;
   unsigned min = 0, code = 0;
-  if (b >= 0xC2 && b <= 0xDF) n = 2, min = 0x80, code = b & 0x1F;
-  else if (b >= 0xE0 && b <= 0xEF) n = 3, min = 0x800, code = b & 0x0F;
-  else if (b >= 0xF0 && b <= 0xF4) n = 4, min = 0x10000, code = b & 0x07;
-  else return 0;
+  if (b >= 0xC2 && b <= 0xDF)
+    n = 2, min = 0x80, code = b & 0x1F;
+  else if (b >= 0xE0 && b <= 0xEF)
+    n = 3, min = 0x800, code = b & 0x0F;
+  else if (b >= 0xF0 && b <= 0xF4)
+    n = 4, min = 0x10000, code = b & 0x07;
+  else
+    return 0;
   if (i + n > text.size()) return 0;
   for (std::size_t k = 1; k < n; ++k) {
     if ((byte(i + k) & 0xC0) != 0x80) return 0;
@@ -26,8 +30,8 @@ std::size_t utf8_length(std::string_view text, std::size_t i) {
 }
 
 struct Shown {
-  std::string text;        // what a message shows
-  std::size_t total = 0;   // characters in the whole text
+  std::string text;       // what a message shows
+  std::size_t total = 0;  // characters in the whole text
   bool cut = false;
 };
 

@@ -12,12 +12,23 @@ State place_particles(const Model& model, const ParticleSpec& spec) {
   const double radius = 0.5 * model.materials.materials.at(0).diameter;
   const double clearance = radius + spec.jitter;
   LatticeSpec lattice{spec.region_min, spec.region_max, spec.spacing, spec.jitter, 0, spec.seed, spec.fcc};
-  std::vector<Vec3> sites = free_positions(model, lattice_positions(lattice), clearance);
+  const std::uint64_t lattice_sites = lattice_site_count(lattice);
+  if (lattice_sites > kMaxLatticeSites)
+    throw std::runtime_error("the placement region holds " + std::to_string(lattice_sites) +
+                             " lattice sites at this spacing; at most " + std::to_string(kMaxLatticeSites) +
+                             " are searched: give particles.region_min/max about the bed");
+  // The sites are visited in the lattice's order and kept when free, up to the
+  // count: no more of the lattice is built than the beds it yields.
+  std::vector<Vec3> sites;
+  sites.reserve(spec.count);
+  for_each_lattice_site(lattice, [&](Vec3 r) {
+    if (is_free(model, r, clearance)) sites.push_back(r);
+    return sites.size() < spec.count;
+  });
   if (sites.size() < spec.count)
     throw std::runtime_error("only " + std::to_string(sites.size()) + " of " + std::to_string(spec.count) +
                              " particles fit in the placement region; enlarge particles.region_min/max "
                              "or reduce particles.spacing");
-  sites.resize(spec.count);
   State state;
   add_particles(state.particles, model.materials, 0, sites);
   for (Vec3& v : state.particles.velocity) v = spec.initial_velocity;

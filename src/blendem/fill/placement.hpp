@@ -18,6 +18,12 @@ struct ParticleSpec {
   Vec3 initial_velocity;        // m/s
 };
 
+// A placement region of more lattice sites than this is refused (at 1.1·d
+// spacing, 10× the sites of the paper's mixer at d = 1.5 mm): a region of
+// metres around one bead once built a lattice of 10⁹ sites and failed in
+// std::bad_alloc.
+inline constexpr std::uint64_t kMaxLatticeSites = 200'000'000;
+
 // Places spec.count beads of material 0. Throws std::runtime_error naming how
 // many fit when the region is too small.
 State place_particles(const Model& model, const ParticleSpec& spec);

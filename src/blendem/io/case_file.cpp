@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "blendem/contact/damping.hpp"
+#include "blendem/fill/lattice.hpp"
+#include "blendem/fill/placement.hpp"
 #include "blendem/core/user_text.hpp"
 #include "blendem/geometry/mesh_shapes.hpp"
 #include "blendem/io/cache_dir.hpp"
@@ -133,6 +135,7 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   Case c;
   c.file = file;
   c.name = root.text("name", std::filesystem::path(file).stem().string());
+  c.name_given = root.has("name");
   if (const std::string problem = run_name_problem(c.name); !problem.empty())
     root.fail(root.has("name") ? "name" : "",
               (root.has("name") ? "" : "the run's name, from the file's name, ") + problem +
@@ -227,6 +230,12 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   if (2 * p.jitter > p.spacing - d) pt->fail("jitter", "must be below (spacing − diameter)/2, or beads may overlap");
   p.seed = static_cast<std::uint64_t>(pt->integer("seed", 1, 0, 1LL << 62));
   p.initial_velocity = pt->vector("initial_velocity", dim::velocity, {});
+  const LatticeSpec lattice{p.region_min, p.region_max, p.spacing, p.jitter, 0, p.seed, p.fcc};
+  if (const std::uint64_t sites = lattice_site_count(lattice); sites > kMaxLatticeSites)
+    pt->fail(pt->has("region_min") ? "region_min" : "",
+             "the placement region (" + std::string(pt->has("region_min") ? "" : "by default the whole domain, ") +
+                 "with this spacing) holds " + std::to_string(sites) + " lattice sites; at most " +
+                 std::to_string(kMaxLatticeSites) + " are searched: give particles.region_min/max about the bed");
   pt->finish();
   domain.add(p.region_min, p.region_max);
 

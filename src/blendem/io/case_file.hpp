@@ -24,6 +24,7 @@ struct OutputSettings {
 struct Case {
   std::string file;       // as given
   std::string name;
+  bool name_given = false;  // by the `name` key (else the file's name: a run folder's copy is case.toml)
   Model model;
   ParticleSpec particles;
   OutputSettings output;

@@ -8,6 +8,7 @@
 #include "blendem/core/version.hpp"
 #include "blendem/core/atomic_file.hpp"
 #include "blendem/core/input_error.hpp"
+#include "blendem/core/user_text.hpp"
 
 namespace blendem {
 namespace {
@@ -90,7 +91,47 @@ std::uint64_t file_content_hash(const std::string& path) {
   return content_hash(text.data(), text.size());
 }
 
-void write_checkpoint(const std::string& path, const State& state, std::uint64_t case_hash) {
+namespace {
+
+// The record's bytes: the name's length and bytes, then the numbers.
+std::vector<char> record_bytes(const FolderRecord& r) {
+  Writer w;
+  w.put_array(std::vector<char>(r.case_name.begin(), r.case_name.end()));
+  for (const RowsDigest* d : {&r.series, &r.mixing, &r.surface}) {
+    w.put(d->lines);
+    w.put(d->hash);
+  }
+  w.put(r.labels);
+  w.put(r.snapshots);
+  return w.bytes();
+}
+
+FolderRecord record_from(const std::vector<char>& bytes, const std::string& path) {
+  Reader r(bytes, path);
+  FolderRecord f;
+  std::vector<char> name;
+  r.get_array(name);
+  f.case_name.assign(name.begin(), name.end());
+  const auto get_digest = [&](RowsDigest& d) {
+    r.get(d.lines);
+    r.get(d.hash);
+  };
+  get_digest(f.series);
+  get_digest(f.mixing);
+  get_digest(f.surface);
+  r.get(f.labels);
+  r.get(f.snapshots);
+  if (!r.done()) throw InputError(path + ": corrupt checkpoint (folder record)");
+  return f;
+}
+
+// A record is a name and a few numbers; more is damage.
+constexpr std::uint64_t kMaxRecordBytes = 4096;
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const State& state, std::uint64_t case_hash,
+                      const FolderRecord& record) {
   const ParticleStore& p = state.particles;
   Writer w;
   w.put(state.time);
@@ -152,8 +193,11 @@ void write_checkpoint(const std::string& path, const State& state, std::uint64_t
   w.put(state.diagnostics.max_speed);
 
   const std::vector<char>& payload = w.bytes();
+  const std::vector<char> folder = record_bytes(record);
   const std::string version = padded_version();
-  const std::uint64_t size = payload.size(), hash = content_hash(payload.data(), payload.size());
+  // The checksum covers the record and the payload.
+  const std::uint64_t size = payload.size(), record_size = folder.size(),
+                      hash = content_hash(payload.data(), payload.size(), content_hash(folder.data(), folder.size()));
   write_file_atomically(
       path,
       [&](std::ostream& out) {
@@ -163,6 +207,8 @@ void write_checkpoint(const std::string& path, const State& state, std::uint64_t
         out.write(reinterpret_cast<const char*>(&reserved), 4);
         out.write(reinterpret_cast<const char*>(&case_hash), 8);
         out.write(version.data(), 16);
+        out.write(reinterpret_cast<const char*>(&record_size), 8);
+        out.write(folder.data(), static_cast<std::streamsize>(folder.size()));
         out.write(reinterpret_cast<const char*>(&size), 8);
         out.write(reinterpret_cast<const char*>(&hash), 8);
         out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
@@ -170,7 +216,8 @@ void write_checkpoint(const std::string& path, const State& state, std::uint64_t
       true);
 }
 
-void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& state) {
+std::optional<FolderRecord> read_checkpoint(const std::string& path, std::uint64_t case_hash,
+                                            const std::string& case_name, State& state) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": no checkpoint to resume from");
   char magic[8];
@@ -182,15 +229,32 @@ void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& st
   in.read(reinterpret_cast<char*>(&reserved), 4);
   in.read(reinterpret_cast<char*>(&stored_case), 8);
   in.read(written_by, 16);
+  if (!in || std::memcmp(magic, kMagic, 8) != 0) throw InputError(path + ": not a blendem checkpoint");
+  if (version != kCheckpointVersion && version != 1)
+    throw InputError(path + ": checkpoint format version " + std::to_string(version) + " (written by blendem " +
+                     written_by + "); this blendem reads versions 1 to " + std::to_string(kCheckpointVersion));
+  std::optional<FolderRecord> record;
+  std::vector<char> folder;
+  if (version >= 2) {
+    std::uint64_t record_size = 0;
+    in.read(reinterpret_cast<char*>(&record_size), 8);
+    if (!in || record_size > kMaxRecordBytes) throw InputError(path + ": corrupt checkpoint (folder record)");
+    folder.resize(record_size);
+    if (!in.read(folder.data(), static_cast<std::streamsize>(record_size)))
+      throw InputError(path + ": truncated checkpoint");
+    record = record_from(folder, path);
+  }
   in.read(reinterpret_cast<char*>(&size), 8);
   in.read(reinterpret_cast<char*>(&hash), 8);
-  if (!in || std::memcmp(magic, kMagic, 8) != 0) throw InputError(path + ": not a blendem checkpoint");
-  if (version != kCheckpointVersion)
-    throw InputError(path + ": checkpoint format version " + std::to_string(version) + " (written by blendem " +
-                     written_by + "); this blendem reads version " + std::to_string(kCheckpointVersion));
-  if (stored_case != case_hash)
+  if (!in) throw InputError(path + ": truncated checkpoint");
+  if (stored_case != case_hash) {
+    if (record && record->case_name != case_name)
+      throw InputError(path + ": the checkpoint is of case " + in_quotes(record->case_name) +
+                       ", and the case.toml beside it is " +
+                       (case_name.empty() ? std::string("another case") : "of case " + in_quotes(case_name)));
     throw InputError(path + ": the checkpoint belongs to another case (the case file has changed since it was "
                             "written)");
+  }
   // Never trust a declared size before comparing it with the file's.
   const std::streamoff here = in.tellg();
   in.seekg(0, std::ios::end);
@@ -200,7 +264,8 @@ void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& st
     throw InputError(path + ": truncated or corrupt checkpoint (its size does not match its header)");
   std::vector<char> payload(size);
   if (!in.read(payload.data(), static_cast<std::streamsize>(size))) throw InputError(path + ": truncated checkpoint");
-  if (content_hash(payload.data(), payload.size()) != hash)
+  // (A version-1 file has no record: the seed is then the hash's own.)
+  if (content_hash(payload.data(), payload.size(), content_hash(folder.data(), folder.size())) != hash)
     throw InputError(path + ": corrupt checkpoint (checksum mismatch)");
 
   Reader r(payload, path);
@@ -281,6 +346,7 @@ void read_checkpoint(const std::string& path, std::uint64_t case_hash, State& st
   set_rows(half_offsets, half_partner, half_springs, list,
            touching_at_build(half_offsets, half_partner, list.built_at, p.radius));
   state = std::move(s);
+  return record;
 }
 
 }  // namespace blendem

@@ -12,17 +12,10 @@ namespace {
 constexpr const char* kHeader = "time_s,rotations,ix,iz,x_m,z_m,count,vx_m_s,vz_m_s,speed_m_s";
 }
 
-SurfaceSeriesWriter::SurfaceSeriesWriter(const std::string& path) : path_(path), out_(path) {
-  if (!out_) throw std::runtime_error(path + ": cannot write the surface series");
-  out_ << kHeader << "\n";
-  out_.precision(8);
-}
+SurfaceSeriesWriter::SurfaceSeriesWriter(const std::string& path) { csv_.create(path, kHeader, "surface series", 8); }
 
-SurfaceSeriesWriter::SurfaceSeriesWriter(const std::string& path, double resume_time, double time_step) : path_(path) {
-  keep_rows_until(path, resume_time, time_step);
-  out_.open(path, std::ios::app);
-  if (!out_) throw std::runtime_error(path + ": cannot append to the surface series");
-  out_.precision(8);
+SurfaceSeriesWriter::SurfaceSeriesWriter(const std::string& path, double resume_time, double time_step) {
+  csv_.resume(path, resume_time, time_step, "surface series", 8);
 }
 
 void SurfaceSeriesWriter::append(double time, double rotations, const SurfaceField& f) {
@@ -30,12 +23,11 @@ void SurfaceSeriesWriter::append(double time, double rotations, const SurfaceFie
     for (int ix = 0; ix < f.nx; ++ix) {
       const std::size_t k = static_cast<std::size_t>(iz) * f.nx + ix;
       if (f.count[k] == 0) continue;
-      out_ << time << "," << rotations << "," << ix << "," << iz << "," << f.x0 + (ix + 0.5) * f.dx << ","
-           << f.z0 + (iz + 0.5) * f.dz << "," << f.count[k] << "," << f.vx[k] << "," << f.vz[k] << ","
-           << f.speed(ix, iz) << "\n";
+      csv_.rows() << time << "," << rotations << "," << ix << "," << iz << "," << f.x0 + (ix + 0.5) * f.dx << ","
+                  << f.z0 + (iz + 0.5) * f.dz << "," << f.count[k] << "," << f.vx[k] << "," << f.vz[k] << ","
+                  << f.speed(ix, iz) << "\n";
     }
-  out_.flush();
-  if (!out_) throw std::runtime_error(path_ + ": write failed (disk full?)");
+  csv_.commit();
 }
 
 std::vector<SurfaceSample> read_surface_series(const std::string& path, const SurfaceField& grid) {

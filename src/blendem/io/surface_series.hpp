@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "blendem/analysis/surface_velocity.hpp"
+#include "blendem/io/time_series.hpp"
 
 namespace blendem {
 
@@ -14,10 +15,10 @@ class SurfaceSeriesWriter {
   explicit SurfaceSeriesWriter(const std::string& path);                               // new run
   SurfaceSeriesWriter(const std::string& path, double resume_time, double time_step);  // resumed run
   void append(double time, double rotations, const SurfaceField& field);
+  const RowsDigest& digest() const { return csv_.digest(); }
 
  private:
-  std::string path_;
-  std::ofstream out_;
+  CsvAppender csv_;
 };
 
 struct SurfaceSample {
