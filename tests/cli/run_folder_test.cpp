@@ -175,6 +175,22 @@ TEST_F(RunFolder, AStudyWithAPathForANameOrTooManyCasesIsRefusedBeforeAnythingIs
   EXPECT_FALSE(fs::exists(work / "study"));
 }
 
+TEST_F(RunFolder, AStudyOfManyCasesSaysHowFarItGotWritingThem) {
+  write("base.toml", read_all(kReference));
+  std::string counts = "[", seeds = "[";
+  for (int i = 0; i < 12; ++i) counts += std::to_string(100 + i) + (i < 11 ? ", " : "]");
+  for (int i = 0; i < 10; ++i) seeds += std::to_string(1 + i) + (i < 9 ? ", " : "]");
+  write("many.toml", "name = \"many\"\nbase = \"base.toml\"\n[matrix]\n\"particles.count\" = " + counts +
+                         "\n\"particles.seed\" = " + seeds + "\n");
+  const std::string out = (top / "stdout.txt").string();
+  const std::string cmd = "cd '" + work.string() + "' && " + kExe + " study many.toml --dry-run > " + out + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_all(out);
+  const std::string text = read_all(out);
+  EXPECT_NE(text.find("writing the study's case files: 12 of 120"), std::string::npos) << text.substr(0, 2000);
+  EXPECT_NE(text.find("writing the study's case files: 120 of 120"), std::string::npos) << text.substr(0, 2000);
+  EXPECT_EQ(std::distance(fs::directory_iterator(work / "out" / "many" / "cases"), fs::directory_iterator{}), 120);
+}
+
 TEST_F(RunFolder, ThreadsFarBeyondTheCoresAreRefusedBeforeAnythingIsWritten) {
   const int cores = usable_cores();
   const std::string too_many = std::to_string(4 * cores + 1);
