@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <thread>
 
 #include "blendem/core/prefetch.hpp"
 #include "blendem/integrate/pair_slice.hpp"
@@ -12,6 +11,18 @@
 
 namespace blendem {
 namespace {
+
+// About 1 ms of spinning (a pause takes 18 ns on the Zen 5 guest): 2000
+// spins (37 µs) and then sleeps cost the 100 000 bed 3% of its rate alone,
+// 50 000 nothing; beside two busy loops both are as fast (a determinism
+// test: 4.4 and 4.7 s, and 224 s when waits yielded).
+constexpr unsigned kSpinsBeforeSleep = 50'000;
+
+inline void spin_pause() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  __builtin_ia32_pause();
+#endif
+}
 
 // How far from the earliest unclaimed run pair_forces' threads look for one
 // of their own share of the blocks (2, 3, 4, 6, 8, 16, 64 tried on the
@@ -146,6 +157,7 @@ void pair_forces(const Model& model, State& state) {
     state.work.pair_block_done.assign(state.work.block_diagnostics.size(), 0), state.work.pair_evaluations = 1;
   const std::uint32_t now = state.work.pair_evaluations;
   std::uint32_t* done = state.work.pair_block_done.data();
+  const std::atomic_ref<std::uint32_t> sleepers(state.work.pair_sleepers);
   // The threads claim the runs one by one near the front of the phase order:
   // the next run is most often of the same phase as those being evaluated,
   // so it seldom waits. (Each thread taking a fixed run of the blocks, as the
@@ -188,14 +200,23 @@ void pair_forces(const Model& model, State& state) {
       for (std::size_t k = list.run_start[u]; k < list.run_start[u + 1]; ++k) {
         for (std::uint32_t e = list.after_start[k]; e < list.after_start[k + 1]; ++e) {
           const std::atomic_ref<std::uint32_t> flag(done[list.after[e]]);
-          // A short spin, then asleep until the block's thread says it is
-          // done: a thread that yielded instead gave its core to whatever else
-          // ran there for a whole time slice, and on a busy machine every
-          // step took milliseconds.
+          // A spin of some microseconds (most waits end within it), then
+          // asleep until the block's thread says it is done: a thread that
+          // yielded instead gave its core to whatever else ran there for a
+          // whole time slice, and on a busy machine every step took milliseconds.
           for (unsigned spins = 0;; ++spins) {
             const std::uint32_t seen = flag.load(std::memory_order_acquire);
             if (seen == now) break;
-            if (spins > 64) flag.wait(seen, std::memory_order_acquire);
+            if (spins < kSpinsBeforeSleep) {
+              spin_pause();
+              continue;
+            }
+            // Counted before the flag is looked at again (wait() sleeps only
+            // while it still reads `seen`), so that the finishing thread,
+            // which stores its flag before it reads the count, sees it.
+            sleepers.fetch_add(1, std::memory_order_seq_cst);
+            flag.wait(seen, std::memory_order_seq_cst);
+            sleepers.fetch_sub(1, std::memory_order_relaxed);
           }
         }
         for (std::uint32_t e = list.firsts_start[k]; e < list.firsts_start[k + 1]; ++e) {
@@ -206,8 +227,8 @@ void pair_forces(const Model& model, State& state) {
         BlockDiagnostics& diag = state.work.block_diagnostics[b];
         diag = BlockDiagnostics{};
         pair_forces_of_block(in, slices, b, vectorised, diag);
-        std::atomic_ref<std::uint32_t>(done[b]).store(now, std::memory_order_release);
-        std::atomic_ref<std::uint32_t>(done[b]).notify_all();
+        std::atomic_ref<std::uint32_t>(done[b]).store(now, std::memory_order_seq_cst);
+        if (sleepers.load(std::memory_order_seq_cst) > 0) std::atomic_ref<std::uint32_t>(done[b]).notify_all();
       }
     }
   }

@@ -116,6 +116,9 @@ struct StepWorkspace {
   std::vector<std::uint32_t> pair_block_done;
   std::vector<std::uint32_t> run_claimed;
   std::uint32_t pair_evaluations = 0;
+  // Threads asleep on a block's flag (a finished block wakes them only when
+  // there are any: a wake without sleepers is a system call all the same).
+  std::uint32_t pair_sleepers = 0;
 
   PhaseTimers timers;  // s a phase, since the workspace was made
 };
