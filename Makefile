@@ -51,10 +51,10 @@ asan: deps
 # to it and would be reported as races).
 TSAN_TESTS := Determinism|HalfList|VerletList|ListBuild|Energy|Drum|Restart|CheckpointResume|WallCull|SurfaceField|Momentum|RotatingPaddle
 tsan: deps
-	cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBLENDEM_BENCH=OFF \
+	cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBLENDEM_BENCH=OFF -DBLENDEM_TEST_THREADS=2 \
 	  -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_CXX_FLAGS="-fsanitize=thread"
 	cmake --build build-tsan -j $(JOBS)
-	cd build-tsan && OMP_TOOL_LIBRARIES=$$(ls /usr/lib/llvm-14/lib/libarcher.so) TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tsan.supp" \
+	cd build-tsan && OMP_TOOL_LIBRARIES=$$(ls /usr/lib/llvm-14/lib/libarcher.so) TSAN_OPTIONS="halt_on_error=1 ignore_noninstrumented_modules=1 suppressions=$(CURDIR)/tsan.supp" \
 	  ctest --output-on-failure -R "$(TSAN_TESTS)"
 
 # libFuzzer on the case parser, the checkpoint/snapshot readers and the STL

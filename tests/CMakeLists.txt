@@ -13,10 +13,13 @@ target_link_libraries(blendem_tests PRIVATE blendem_lib GTest::gtest_main)
 # they wait. With OpenMP's spinning waits, two threads on two cores that other
 # processes keep busy wait a time slice at each barrier: a determinism test of
 # 0.8 s alone took 224 s beside two busy loops, and 6.8 s with passive waits.
-set(BLENDEM_TEST_ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+# (`make tsan` runs them on two threads, where the races would be.)
+set(BLENDEM_TEST_THREADS 1 CACHE STRING "OpenMP threads of the tests that do not set their own")
+set(BLENDEM_TEST_ENVIRONMENT "OMP_NUM_THREADS=${BLENDEM_TEST_THREADS};OMP_WAIT_POLICY=passive")
 # gtest_discover_tests splits a list value into arguments (CMake 3.25), so its
 # tests get the two variables as two properties of one value each.
-set(BLENDEM_GTEST_ENVIRONMENT ENVIRONMENT "OMP_NUM_THREADS=1" ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:passive")
+set(BLENDEM_GTEST_ENVIRONMENT ENVIRONMENT "OMP_NUM_THREADS=${BLENDEM_TEST_THREADS}"
+                              ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:passive")
 gtest_discover_tests(blendem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ${BLENDEM_GTEST_ENVIRONMENT})
 
 # The command-line tests run the built executable.

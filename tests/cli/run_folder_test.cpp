@@ -205,21 +205,21 @@ TEST_F(RunFolder, ThreadsFarBeyondTheCoresAreRefusedBeforeAnythingIsWritten) {
 }
 
 TEST_F(RunFolder, ACaseThatCannotFitInMemoryIsRefusedWithBothFigures) {
-  // 200 000 beads on a machine of 100 MB (the figure injected for the test).
+  // 200 000 beads (1500 B each) on a machine of 100 MB (the figure injected for the test).
   const std::string env = "BLENDEM_TEST_MEMORY_BYTES=100000000";
   const std::string text = edited("count = 500", "count = 200000");
   write("case.toml", text);
   Outcome o = run("check case.toml", env);
-  expect_one_line(o, "the case needs about 200 MB (200000 beads 200 MB");
+  expect_one_line(o, "the case needs about 300 MB (200000 beads 300 MB");
   EXPECT_NE(o.err.find("this machine has 100 MB"), std::string::npos) << o.err;
-  expect_one_line(run("run case.toml -q", env), "the case needs about 200 MB");
+  expect_one_line(run("run case.toml -q", env), "the case needs about 300 MB");
   EXPECT_FALSE(fs::exists(work / "out"));
   // The same case where it fits is only described.
   write("small.toml", read_all(kReference));
   const std::string out = (top / "check.txt").string();
   EXPECT_EQ(std::system(("cd '" + work.string() + "' && " + env + " " + kExe + " check small.toml > " + out).c_str()),
             0);
-  EXPECT_NE(read_all(out).find("memory             about 0.5"), std::string::npos) << read_all(out);
+  EXPECT_NE(read_all(out).find("memory             about 0.774 MB at the peak (beads 0.75 MB"), std::string::npos) << read_all(out);
   EXPECT_NE(read_all(out).find("this machine has 100 MB"), std::string::npos) << read_all(out);
 }
 

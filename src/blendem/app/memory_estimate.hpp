@@ -10,8 +10,10 @@
 namespace blendem {
 
 // Bytes a bead needs at the peak of a run: its state and list (478 at 10⁶
-// beads, BENCHMARKS.md) and the buffer of a checkpoint being written.
-inline constexpr double kPeakBytesPerBead = 1000;
+// beads, BENCHMARKS.md; `bench -n 1000000` peaks at 545 MB resident) and the
+// buffer of a checkpoint being written (some 600 B a bead, up to twice that
+// while the buffer grows).
+inline constexpr double kPeakBytesPerBead = 1500;
 
 struct MemoryEstimate {
   double beads = 0, cells = 0, grids = 0;  // bytes
