@@ -295,6 +295,21 @@ TEST_F(RunFolder, AFolderLockedByAnotherProcessIsRefusedWithItsPid) {
   EXPECT_EQ(run("run case.toml -q --out mine").code, 0) << "a lock file alone is an empty folder";
 }
 
+TEST_F(RunFolder, ForceReplacesTheEarlierRunsOutputsSoThatTheNewRunResumesOnItsOwn) {
+  // An earlier run with snapshots every 2 ms, then a new one with --force every 5 ms.
+  write("dense.toml", edited("snapshot_interval = \"5 ms\"", "snapshot_interval = \"2 ms\""));
+  ASSERT_EQ(run("run dense.toml -q --out f").code, 0);
+  ASSERT_TRUE(fs::exists(work / "f" / "snapshots" / "snapshot_000000200.bin"));
+  write("case.toml", read_all(kReference));
+  ASSERT_EQ(run("run case.toml -q --force --stop-at-step 600 --out f").code, 3);
+  EXPECT_FALSE(fs::exists(work / "f" / "snapshots" / "snapshot_000000200.bin")) << "an earlier run's snapshot";
+  EXPECT_FALSE(fs::exists(work / "f" / "summary.json") && read_all(work / "f" / "summary.json").find("finished") !=
+                                                               std::string::npos)
+      << "the earlier run's summary";
+  const Outcome o = run("run -q --resume f");
+  EXPECT_EQ(o.code, 0) << o.err;
+}
+
 TEST_F(RunFolder, TheHintsSayOnlyWhatCanBeDone) {
   write("case.toml", read_all(kReference));
   fs::create_directories(work / "used");

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <vector>
 
 #include "blendem/app/commands.hpp"
 #include "blendem/app/folder_lock.hpp"
@@ -26,7 +27,21 @@ namespace fs = std::filesystem;
 namespace blendem {
 namespace {
 
-// Makes the output folder; refuses a non-empty one unless forced.
+// What --force removes of an earlier run's outputs before the new run writes
+// its own: the files the new run may not write again (snapshots and VTK at
+// other steps, a checkpoint, a summary), which would otherwise pass for its own.
+void remove_earlier_outputs(const fs::path& dir) {
+  std::error_code ec;
+  for (const char* file : {"checkpoint.bin", "summary.json", "series.pvd"}) fs::remove(dir / file, ec);
+  std::vector<fs::path> earlier;
+  for (const char* sub : {"snapshots", "vtk"})
+    for (const fs::directory_entry& e : fs::directory_iterator(dir / sub, ec)) {
+      const std::string name = e.path().filename().string(), ext = e.path().extension().string();
+      if ((name.rfind("snapshot_", 0) == 0 && ext == ".bin") || ext == ".vtp") earlier.push_back(e.path());
+    }
+  for (const fs::path& p : earlier) fs::remove(p, ec);
+}
+
 // Makes the output folder and locks it; refuses a non-empty one unless
 // forced, and one that another run holds even then.
 void prepare_output(const std::string& dir, bool force) {
@@ -44,6 +59,7 @@ void prepare_output(const std::string& dir, bool force) {
   fs::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the output folder: " + ec.message());
   lock_folder(dir);
+  if (force) remove_earlier_outputs(dir);
   const std::string probe = (fs::path(dir) / ".write-test").string();
   {
     std::ofstream test(probe);
