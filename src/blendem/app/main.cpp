@@ -28,16 +28,22 @@ int main(int argc, char** argv) {
       "run.log, summary.json, series.csv (time, kinetic energy, largest overlap, contacts, each body's torque,\n"
       "power and force), snapshots/ (binary, see docs/FORMATS.md) and checkpoint.bin (every\n"
       "output.checkpoint_interval of wall-clock time, at the end, and on SIGINT/SIGTERM). An existing non-empty\n"
-      "output folder is never overwritten without --force. `--resume DIR` continues a run from its last\n"
-      "checkpoint, bitwise as if it had not stopped (with the same thread count or not: results do not depend on it).");
+      "output folder is never overwritten without --force, and a folder that another run is writing is refused\n"
+      "(it holds DIR/.lock). `--resume DIR` continues a run from its last checkpoint, bitwise as if it had not\n"
+      "stopped (with the same thread count or not: results do not depend on it), once the folder is shown to hold\n"
+      "what the checkpoint's run had written. The default folder is out/NAME, NAME the case's name: 1 to 100\n"
+      "characters of A-Z a-z 0-9 . _ - +.");
   run_cmd->add_option("case", run.case_file, "case file (TOML); every key is listed in cases/reference.toml");
   run_cmd->add_option("--resume", run.resume_dir, "continue the run in this output folder from its checkpoint");
   run_cmd->add_option("--stop-at-step", run.stop_at_step,
                       "write a checkpoint and stop (exit code 3) when this step is reached; for restart tests");
   run_cmd->add_option("--out,-o", run.out_dir, "output folder (default: out/<case name>)");
-  run_cmd->add_option("--threads,-t", run.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+  run_cmd->add_option("--threads,-t", run.threads,
+                      "OpenMP threads (default: OMP_NUM_THREADS or all cores; more than 4 a core are refused)")
       ->check(CLI::Range(1, 4096));
-  run_cmd->add_flag("--force", run.force, "write into an existing output folder, replacing its files");
+  run_cmd->add_flag("--force", run.force,
+                    "write into an existing output folder, replacing its files (an earlier run's snapshots, VTK, "
+                    "checkpoint and summary are removed first)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "no progress output (the log file is still written)");
 
   std::string check_file;
