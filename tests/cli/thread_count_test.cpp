@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -105,6 +106,36 @@ TEST(ThreadCount, ARunThatSharesItsCoreWithAnotherProcessSaysSo) {
   EXPECT_NE(o.err.find("the run's 1 thread got "), std::string::npos) << o.err;
   EXPECT_NE(o.err.find("% of its core's time: other processes"), std::string::npos) << o.err;
   EXPECT_LT(std::stod(summary_number(o.summary, "core_share")), 0.75) << o.summary;
+}
+
+TEST(ThreadCount, ARunThatWasPausedSaysSoAndNotThatItSharedItsCores) {
+  // The run stops itself (SIGSTOP) inside a stretch of stepping at step 100;
+  // the test lets it stand stopped for 2 s and continues it. Its threads then
+  // neither ran nor waited for a core: a pause, whatever else the machine runs.
+  const fs::path dir = fs::temp_directory_path() / ("blendem_paused_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string err = (dir / "stderr.txt").string();
+  const std::string cmd = "BLENDEM_TEST_RAISE_AT_STEP=100:" + std::to_string(SIGSTOP) + ":stepping exec " +
+                          std::string(BLENDEM_EXE) + " run " + BLENDEM_SOURCE_DIR +
+                          "/tests/regression/fixed_case.toml --quiet --out " + (dir / "out").string() +
+                          " --threads 1 >/dev/null 2>" + err;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, WUNTRACED);
+  ASSERT_TRUE(WIFSTOPPED(status)) << "the run ended before it stopped itself";
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  ::kill(pid, SIGCONT);
+  ::waitpid(pid, &status, 0);
+  std::ifstream in(err);
+  const std::string text{std::istreambuf_iterator<char>(in), {}};
+  fs::remove_all(dir);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
+  EXPECT_NE(text.find("the process was paused"), std::string::npos) << text;
+  EXPECT_EQ(text.find("other processes (in a virtual machine"), std::string::npos) << text;
 }
 
 }  // namespace

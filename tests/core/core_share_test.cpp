@@ -68,5 +68,29 @@ TEST(CoreShare, JudgedWithACoreForEachSpinningThreadOrOnOneThread) {
   else unsetenv("OMP_WAIT_POLICY");
 }
 
+// Threads that did not run either waited for a core (shared) or did neither
+// (the process was stopped): told apart by the run-queue wait, on readings
+// given by the test.
+TEST(CoreShare, APauseIsTimeTheThreadsNeitherRanNorWaitedFor) {
+  const ProcessTimes start{100, 10, 5};
+  // 10 s of wall, one thread: 2 s run, 7.5 s waiting for a core: shared.
+  EXPECT_FALSE(looks_paused(start, {110, 12, 12.5}, 1));
+  // 2 s run, 0.5 s waiting, the rest stopped: paused.
+  EXPECT_TRUE(looks_paused(start, {110, 12, 5.5}, 1));
+  // Two threads, 10 s: 4 s run, 14 s of the 16 s not run spent waiting: shared.
+  EXPECT_FALSE(looks_paused(start, {110, 14, 19}, 2));
+  // A process that ran the whole time was neither.
+  EXPECT_FALSE(looks_paused(start, {110, 20, 5}, 1));
+  // Without the kernel's wait figures nothing is said of a pause.
+  EXPECT_FALSE(looks_paused({100, 10, -1}, {110, 12, -1}, 1));
+}
+
+TEST(CoreShare, TheRunQueueWaitIsReadWhereTheKernelKeepsIt) {
+  const ProcessTimes now = process_times_now();
+  EXPECT_GT(now.cpu, 0.0);
+  // Debian's kernels keep schedstat; a process has waited zero or more seconds.
+  EXPECT_GE(now.waited, 0.0);
+}
+
 }  // namespace
 }  // namespace blendem

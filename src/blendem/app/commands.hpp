@@ -80,5 +80,7 @@ int usable_cores();
 
 // The warning for a share of the cores below kSharedCoresBelow (core/core_share.hpp), one line.
 std::string shared_cores_warning(double share, int threads);
+// The same for a run that was paused (looks_paused), not sharing its cores.
+std::string paused_warning(double share, int threads);
 
 }  // namespace blendem

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "blendem/app/fill_phase.hpp"
@@ -49,16 +50,20 @@ constexpr double kShortestJudged = 0.05;
 // makes the run raise SIGNAL in itself once a call of advance() ends at or
 // past STEP, after that call's outputs and before its checkpoint, so that a
 // test kills or stops a run at a step rather than at a moment of the clock.
+// "STEP:SIGNAL:stepping" raises it instead inside the stretch of stepping that
+// starts at or past STEP (a stop there counts in the run's core share).
 class RaiseAtStep {
  public:
   RaiseAtStep() {
     const char* v = std::getenv("BLENDEM_TEST_RAISE_AT_STEP");
     unsigned long long step = 0;
     int signal = 0;
-    if (v && std::sscanf(v, "%llu:%d", &step, &signal) == 2) step_ = step, signal_ = signal;
+    char where[16] = {};
+    const int n = v ? std::sscanf(v, "%llu:%d:%15s", &step, &signal, where) : 0;
+    if (n >= 2) step_ = step, signal_ = signal, stepping_ = n == 3 && std::string(where) == "stepping";
   }
-  void check(std::uint64_t step) {
-    if (signal_ == 0 || step < step_) return;
+  void check(std::uint64_t step, bool stepping) {
+    if (signal_ == 0 || step < step_ || stepping != stepping_) return;
     const int signal = signal_;
     signal_ = 0;
     std::raise(signal);
@@ -67,7 +72,14 @@ class RaiseAtStep {
  private:
   std::uint64_t step_ = 0;
   int signal_ = 0;
+  bool stepping_ = false;
 };
+
+// A share of the cores below kSharedCoresBelow, told by what the threads did
+// when they did not run: waited for a core, or neither (paused).
+std::string low_share_warning(double share, int threads, const ProcessTimes& from, const ProcessTimes& to) {
+  return looks_paused(from, to, threads) ? paused_warning(share, threads) : shared_cores_warning(share, threads);
+}
 
 std::string snapshot_name(std::uint64_t step) {
   char buf[64];
@@ -258,6 +270,11 @@ int run_loop(RunSetup& s, const RunOptions& options) {
     auto last_checkpoint = Clock::now();
     bool warned_lost_histories = false, warned_shared_cores = false;
     RaiseAtStep raise_at_step;
+    // Whether a low share was shared cores or a pause: measured over the
+    // same stretch, the gaps between the stepping included (read at every
+    // chunk it would cost a small case some 10%).
+    const ProcessTimes run_times = process_times_now();
+    ProcessTimes window_times = run_times;
     while (state.step < total_steps) {
       if (stop_requested() || (options.stop_at_step > 0 && state.step >= options.stop_at_step)) {
         progress.finish();
@@ -283,16 +300,19 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       if (mixing) before_next(analysis_every);
       if (options.stop_at_step > 0) next = std::min(next, std::max(options.stop_at_step, state.step + 1));
       core_share.start(), window_share.start();
+      raise_at_step.check(state.step, true);
       advance(model, state, next - state.step);
       core_share.stop(), window_share.stop();
       // Measured over stretches of some seconds of stepping, so that a short
       // hiccup does not warn; said once.
       if (window_share.wall_seconds() >= kShareWindow) {
         if (judge_share && window_share.share() < kSharedCoresBelow && !warned_shared_cores) {
-          spdlog::warn("at t = {:.6g} s, {}", state.time, shared_cores_warning(window_share.share(), s.threads));
+          spdlog::warn("at t = {:.6g} s, {}", state.time,
+                       low_share_warning(window_share.share(), s.threads, window_times, process_times_now()));
           warned_shared_cores = true;
         }
         window_share = CoreShare(s.threads);
+        window_times = process_times_now();
       }
       if (state.step % series_every == 0 || state.step == total_steps) {
         if (state.diagnostics.lost_wall_histories > 0 && !warned_lost_histories) {
@@ -307,7 +327,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       if (mixing && (state.step % analysis_every == 0 || state.step == total_steps)) analyse();
       if ((snapshot_every && state.step % snapshot_every == 0) || state.step == total_steps)
         snapshot();
-      raise_at_step.check(state.step);
+      raise_at_step.check(state.step, false);
       if (std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= c.output.checkpoint_interval) {
         write_checkpoint_now();
         last_checkpoint = Clock::now();
@@ -322,7 +342,8 @@ int run_loop(RunSetup& s, const RunOptions& options) {
     // shared): judged as a whole at its end.
     if (judge_share && !warned_shared_cores && core_share.wall_seconds() > kShortestJudged &&
         core_share.share() < kSharedCoresBelow)
-      spdlog::warn("while it stepped, {}", shared_cores_warning(core_share.share(), s.threads));
+      spdlog::warn("while it stepped, {}",
+                   low_share_warning(core_share.share(), s.threads, run_times, process_times_now()));
   } catch (const StepFault& e) {
     status = "stopped by a runtime guard";
     failure = e.what();

@@ -47,4 +47,14 @@ std::string shared_cores_warning(double share, int threads) {
   return line;
 }
 
+std::string paused_warning(double share, int threads) {
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "the run's %d thread%s got %.0f%% of %s time and spent little of the rest waiting for a core: the "
+                "process was paused (stopped by a signal such as SIGSTOP or Ctrl-Z, or its machine was suspended), "
+                "not slowed by other processes; its results are as ever, its particle-steps/s are not the machine's",
+                threads, threads == 1 ? "" : "s", 100 * share, threads == 1 ? "its core's" : "their cores'");
+  return line;
+}
+
 }  // namespace blendem

@@ -30,6 +30,20 @@ class CoreShare {
 // 0.98–1.01; two 2-thread runs on two cores 0.49 each).
 inline constexpr double kSharedCoresBelow = 0.75;
 
+// The process's clocks at a moment: wall time (s, any origin), CPU time of
+// all its threads, and the time they waited on a run queue for a core
+// (Linux's schedstat; negative where the kernel does not keep it).
+struct ProcessTimes {
+  double wall = 0, cpu = 0, waited = -1;
+};
+ProcessTimes process_times_now();
+
+// Whether, from `a` to `b`, the threads that did not run were mostly neither
+// running nor waiting for a core: the process was stopped (SIGSTOP, Ctrl-Z)
+// or its machine paused, rather than sharing its cores with other processes
+// (whose threads wait on the run queue). False where the wait is unknown.
+bool looks_paused(const ProcessTimes& a, const ProcessTimes& b, int threads);
+
 // Whether a run's share says anything of other processes: with a core for
 // each thread (more threads than cores are warned of apart, and they sleep in
 // OpenMP's waits), and threads that spin while they wait (not with
