@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "stopped_process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -234,22 +236,14 @@ TEST_F(RunFolder, APlacementRegionOfBillionsOfSitesIsRefusedBeforeItIsBuilt) {
 // A run of the reference case that stops itself (SIGSTOP) once it has stepped
 // to `step`, in `out`; returns its pid, the process stopped.
 pid_t start_stopped_run(const fs::path& work, const std::string& args, std::uint64_t step) {
-  const std::string cmd = "cd '" + work.string() + "' && BLENDEM_TEST_RAISE_AT_STEP=" + std::to_string(step) + ":" +
-                          std::to_string(SIGSTOP) + " exec " + kExe + " " + args + " >/dev/null 2>&1";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, WUNTRACED);
-  EXPECT_TRUE(WIFSTOPPED(status)) << "the run ended before its step " << step;
-  return pid;
+  return start_until_stopped("cd '" + work.string() + "' && BLENDEM_TEST_RAISE_AT_STEP=" + std::to_string(step) +
+                             ":" + std::to_string(SIGSTOP) + " exec " + kExe + " " + args + " >/dev/null 2>&1");
 }
 
 TEST_F(RunFolder, ARunStillWritingItsFolderKeepsItAgainstForceAndResume) {
   write("case.toml", read_all(kReference));
   const pid_t first = start_stopped_run(work, "run case.toml -q --out held", 200);
+  ASSERT_GT(first, 0);
   const std::string series = read_all(work / "held" / "series.csv"), log = read_all(work / "held" / "run.log");
   ASSERT_FALSE(series.empty()) << "the series is written row by row";
   const std::string who = "in use by blendem process " + std::to_string(first);
@@ -270,6 +264,7 @@ TEST_F(RunFolder, ARunStillWritingItsFolderKeepsItAgainstForceAndResume) {
 TEST_F(RunFolder, AKilledRunLeavesNoStaleLockAndALogOfHowFarItGot) {
   write("case.toml", read_all(kReference));
   const pid_t first = start_stopped_run(work, "run case.toml -q --out killed", 200);
+  ASSERT_GT(first, 0);
   ::kill(first, SIGKILL);
   ::waitpid(first, nullptr, 0);
   EXPECT_NE(read_all(work / "killed" / "run.log").find("starting case 'reference'"), std::string::npos);

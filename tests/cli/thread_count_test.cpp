@@ -15,6 +15,8 @@
 #include <string>
 #include <thread>
 
+#include "stopped_process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -119,14 +121,9 @@ TEST(ThreadCount, ARunThatWasPausedSaysSoAndNotThatItSharedItsCores) {
                           std::string(BLENDEM_EXE) + " run " + BLENDEM_SOURCE_DIR +
                           "/tests/regression/fixed_case.toml --quiet --out " + (dir / "out").string() +
                           " --threads 1 >/dev/null 2>" + err;
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = start_until_stopped(cmd);
+  ASSERT_GT(pid, 0);
   int status = 0;
-  ::waitpid(pid, &status, WUNTRACED);
-  ASSERT_TRUE(WIFSTOPPED(status)) << "the run ended before it stopped itself";
   std::this_thread::sleep_for(std::chrono::seconds(2));
   ::kill(pid, SIGCONT);
   ::waitpid(pid, &status, 0);

@@ -37,24 +37,30 @@ int apply_thread_count(int threads) {
   return used;
 }
 
-std::string shared_cores_warning(double share, int threads) {
-  char line[400];
-  std::snprintf(line, sizeof line,
-                "the run's %d thread%s got %.0f%% of %s time: other processes (in a virtual machine, perhaps other "
-                "guests) run on the same cores, and a run that shares its cores is several times slower than alone "
-                "(run one at a time, or give each fewer --threads so that they add up to the cores)",
-                threads, threads == 1 ? "" : "s", 100 * share, threads == 1 ? "its core's" : "their cores'");
+namespace {
+
+// "the run's N threads got X% of their cores' time" and why.
+std::string share_warning(double share, int threads, const char* why) {
+  char line[480];
+  std::snprintf(line, sizeof line, "the run's %d thread%s got %.0f%% of %s time%s", threads, threads == 1 ? "" : "s",
+                100 * share, threads == 1 ? "its core's" : "their cores'", why);
   return line;
 }
 
+}  // namespace
+
+std::string shared_cores_warning(double share, int threads) {
+  return share_warning(share, threads,
+                       ": other processes (in a virtual machine, perhaps other guests) run on the same cores, and a "
+                       "run that shares its cores is several times slower than alone (run one at a time, or give "
+                       "each fewer --threads so that they add up to the cores)");
+}
+
 std::string paused_warning(double share, int threads) {
-  char line[400];
-  std::snprintf(line, sizeof line,
-                "the run's %d thread%s got %.0f%% of %s time and spent little of the rest waiting for a core: the "
-                "process was paused (stopped by a signal such as SIGSTOP or Ctrl-Z, or its machine was suspended), "
-                "not slowed by other processes; its results are as ever, its particle-steps/s are not the machine's",
-                threads, threads == 1 ? "" : "s", 100 * share, threads == 1 ? "its core's" : "their cores'");
-  return line;
+  return share_warning(share, threads,
+                       " and spent little of the rest waiting for a core: the process was paused (stopped by a "
+                       "signal such as SIGSTOP or Ctrl-Z, or its machine was suspended), not slowed by other "
+                       "processes; its results are as ever, its particle-steps/s are not the machine's");
 }
 
 }  // namespace blendem
