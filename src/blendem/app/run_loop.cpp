@@ -208,9 +208,15 @@ int run_loop(RunSetup& s, const RunOptions& options) {
   // The step of the checkpoint in the folder (a resumed run starts from one).
   std::optional<std::uint64_t> checkpointed;
   if (s.resumed) checkpointed = state.step;
-  // The record of what the folder holds, kept up to date as the run writes.
+  std::unique_ptr<TimeSeriesWriter> series;
+  std::unique_ptr<MixingSeriesWriter> mixing;
+  std::unique_ptr<SurfaceSeriesWriter> surface;
+  // The record of what the folder holds: the labels and the snapshots kept
+  // as they are written, the series' digests taken from their writers.
   FolderRecord& record = s.record;
   auto write_checkpoint_now = [&] {
+    record.series = series->digest();
+    if (mixing) record.mixing = mixing->digest(), record.surface = surface->digest();
     write_checkpoint(checkpoint, state, s.case_hash, record);
     checkpointed = state.step;
   };
@@ -221,9 +227,6 @@ int run_loop(RunSetup& s, const RunOptions& options) {
            (resumable ? ": blendem run --resume " + s.out_dir : "");
   };
   try {
-    std::unique_ptr<TimeSeriesWriter> series;
-    std::unique_ptr<MixingSeriesWriter> mixing;
-    std::unique_ptr<SurfaceSeriesWriter> surface;
     const std::string vtk_dir = (out / "vtk").string();
     std::vector<PvdEntry> vtk_entries;
     if (s.resumed && c.output.vtk) vtk_entries = vtk_entries_in(vtk_dir, model, state.step);
@@ -238,16 +241,13 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       const double rotations = rotations_at(model, state.time);
       mixing->append(state.time, rotations, mixing_rows(model, state, s.labels, c.analysis));
       surface->append(state.time, rotations, surface_field_of(model, state, c.analysis.surface));
-      record.mixing = mixing->digest(), record.surface = surface->digest();
     };
     if (s.resumed) {
       series = std::make_unique<TimeSeriesWriter>((out / "series.csv").string(), state.time, dt);
       if (analysis_every) {
         mixing = std::make_unique<MixingSeriesWriter>((out / "mixing.csv").string(), state.time, dt);
         surface = std::make_unique<SurfaceSeriesWriter>((out / "surface.csv").string(), state.time, dt);
-        record.mixing = mixing->digest(), record.surface = surface->digest();
       }
-      record.series = series->digest();
       leaks = count_leaks(model, state);
     } else {
       record = FolderRecord{};
@@ -257,7 +257,6 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       record.labels = labels_hash(out / "labels.bin");
       leaks = count_leaks(model, state);
       series->append(model, state, kinetic_energy(state), leaks);
-      record.series = series->digest();
       snapshot();
       if (analysis_every) {
         mixing = std::make_unique<MixingSeriesWriter>((out / "mixing.csv").string());
@@ -322,7 +321,6 @@ int run_loop(RunSetup& s, const RunOptions& options) {
         }
         leaks = count_leaks(model, state);
         series->append(model, state, kinetic_energy(state), leaks);
-      record.series = series->digest();
       }
       if (mixing && (state.step % analysis_every == 0 || state.step == total_steps)) analyse();
       if ((snapshot_every && state.step % snapshot_every == 0) || state.step == total_steps)
