@@ -78,6 +78,13 @@ TEST_F(BadCase, ReferenceCaseIsValid) { EXPECT_EQ(check(reference_text()).code, 
 
 TEST_F(BadCase, UnknownKeyIsATypo) { expect_located(check(edited("diameter =", "diamter =")), "material.diamter"); }
 TEST_F(BadCase, UnknownSection) { expect_located(check(edited("[guards]", "[gaurds]")), "gaurds"); }
+TEST_F(BadCase, HardOverlapBelowTheHeldOne) {
+  expect_located(check(edited("hard_overlap = 0.5", "hard_overlap = 0.1")), "guards.hard_overlap");
+}
+TEST_F(BadCase, OverlapHoldIsATime) {
+  expect_located(check(edited("overlap_hold = \"10 ms\"", "overlap_hold = \"10 mm\"")), "guards.overlap_hold");
+  expect_located(check(edited("overlap_hold = \"10 ms\"", "overlap_hold = \"-1 ms\"")), "guards.overlap_hold");
+}
 TEST_F(BadCase, WrongType) { expect_located(check(edited("count = 500", "count = \"many\"")), "particles.count"); }
 TEST_F(BadCase, UnitOfWrongDimension) {
   const Outcome o = check(edited("diameter = \"1.5 mm\"", "diameter = \"1.5 s\""));

@@ -1,6 +1,7 @@
 // `blendem check` on the coarse-grained paper case prints the coarse system and
 // the mixer's clearances in original and coarse beads, marking the gaps that
-// admit the original beads but are under three coarse beads wide.
+// admit the original beads but are under three coarse beads wide; on a plain
+// case, the gaps narrower than a bead.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -42,6 +43,20 @@ TEST(CheckOutput, CoarseGrainedMixerListsItsClearances) {
   EXPECT_EQ(ends.find("under 3 coarse beads"), std::string::npos) << ends;
   // 21 mm to the shaft: 4.7 coarse beads — not marked.
   EXPECT_EQ(line_with(out, "inner ribbons to the shaft").find("under 3"), std::string::npos);
+}
+
+// The plain paper case lists them in beads, and marks the 1 mm slot at the end
+// walls where its deepest contacts are (docs/GUARDS.md): (1.5 − 1)/1.5 of d.
+TEST(CheckOutput, MixerMarksTheGapsNarrowerThanABead) {
+  int code = -1;
+  const std::string out = check_output(std::string(BLENDEM_SOURCE_DIR) + "/cases/paper/case_3-3.toml", code);
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("clearances         (gap: beads across)"), std::string::npos) << out;
+  const std::string ends = line_with(out, "ribbon ends to the end walls");
+  EXPECT_NE(ends.find("1 mm:  0.67  <- narrower than a bead: one caught there overlaps its faces by 33.3% of d"),
+            std::string::npos)
+      << ends;
+  EXPECT_EQ(line_with(out, "outer ribbons to the casing").find("narrower"), std::string::npos);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // `blendem check`: validates a case and prints what follows from it.
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "blendem/app/commands.hpp"
 #include "blendem/app/memory_estimate.hpp"
@@ -18,10 +19,28 @@ namespace {
 // (docs/RESULTS.md, the coarse-grain checks).
 constexpr double kOpenGap = 3;
 
+// A gap narrower than a bead pinches every bead the blade sweeps into it by
+// (d − gap) in all: with soft springs that is the deepest contact of the run
+// (docs/GUARDS.md).
+std::string pinch_note(const Clearance& g, double d) {
+  if (g.gap >= d) return "";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "  <- narrower than a bead: one caught there overlaps its faces by %.3g%% of d in all",
+                100 * (d - g.gap) / d);
+  return buf;
+}
+
 void print_clearances(const std::vector<Clearance>& gaps, double original_d, double coarse_d) {
   if (gaps.empty()) return;
-  std::printf("  clearances       (gap: original beads across, coarse beads across)\n");
+  const bool coarse = coarse_d != original_d;
+  std::printf(coarse ? "  clearances       (gap: original beads across, coarse beads across)\n"
+                     : "clearances         (gap: beads across)\n");
   for (const Clearance& g : gaps) {
+    if (!coarse) {
+      std::printf("  %-46s %6.3g mm: %5.2g%s\n", g.what, g.gap * 1e3, g.gap / original_d,
+                  pinch_note(g, original_d).c_str());
+      continue;
+    }
     const bool admits_original = g.gap >= original_d, opens_coarse = g.gap >= kOpenGap * coarse_d;
     const bool caught = admits_original && !opens_coarse;
     std::printf("    %-46s %6.3g mm: %5.2g, %5.2g%s\n", g.what, g.gap * 1e3, g.gap / original_d, g.gap / coarse_d,
@@ -107,6 +126,7 @@ int check_command(const std::string& case_file) {
       100 * layers * mass * g / k / m.diameter);
   std::printf("neighbor skin      %.4g mm, re-sort every %u rebuilds\n", model.neighbor.skin * 1e3,
               model.neighbor.resort_every);
+  if (c.coarse_grain == 1) print_clearances(c.mixer_clearances, m.diameter, m.diameter);
   const MemoryEstimate memory = estimate_memory(c);
   const std::uint64_t machine = machine_memory_bytes();
   std::printf("memory             about %s at the peak (beads %s, cells %s, SDF grids %s); this machine has %s\n",

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "blendem/app/fill_phase.hpp"
+#include "blendem/app/overlap_log.hpp"
 #include "blendem/app/progress.hpp"
 #include "blendem/app/signals.hpp"
 #include "blendem/core/core_share.hpp"
@@ -111,6 +112,7 @@ nlohmann::json summary_of(const RunSetup& s, const std::string& status, const st
       {"neighbor_rebuilds", state.rebuilds},
       {"max_overlap_fraction", state.diagnostics.max_overlap_fraction},
   };
+  if (state.work.deepest_of_run.fraction > 0) j["deepest_overlap"] = overlap_json(model, state.work.deepest_of_run);
   if (!failure.empty()) j["failure"] = failure;
   if (!s.fill.is_null()) j["fill"] = s.fill;
   for (int p = 0; p < kPhaseCount; ++p) j["phase_seconds"][kPhaseNames[p]] = state.work.timers.seconds[p];
@@ -321,6 +323,11 @@ int run_loop(RunSetup& s, const RunOptions& options) {
         }
         leaks = count_leaks(model, state);
         series->append(model, state, kinetic_energy(state), leaks);
+        // Where the deep contacts are (series.csv has the depth of the row's step only).
+        OverlapRecord& deep = state.work.deepest_since_look;
+        if (deep.fraction > model.guards.report_overlap_fraction)
+          spdlog::info("deepest overlap since the last row, {}", describe_overlap(model, deep));
+        deep = OverlapRecord{};
       }
       if (mixing && (state.step % analysis_every == 0 || state.step == total_steps)) analyse();
       if ((snapshot_every && state.step % snapshot_every == 0) || state.step == total_steps)
@@ -353,6 +360,9 @@ int run_loop(RunSetup& s, const RunOptions& options) {
     spdlog::error("run stopped: {} ({})", e.what(), what_is_kept(true));
     code = kExitFailure;
   }
+  if (state.work.deepest_of_run.fraction > 0)
+    spdlog::info("deepest overlap of the run{}: {}", s.resumed ? " since its resume" : "",
+                 describe_overlap(model, state.work.deepest_of_run));
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const nlohmann::json summary =
       summary_of(s, status, failure, wall, state.step - first_step, leaks, core_share.share());

@@ -34,6 +34,7 @@ SettleReport settle_bed(const Model& model, State& state, const FillSettings& se
   r.time = state.time;
   state.step = 0;
   state.time = 0;
+  state.overlap_beyond_steps = 0;  // the run's guard counts from its own start
   state.work.initialized = false;  // the run's own initialize() sets up its forces at t = 0
   return r;
 }

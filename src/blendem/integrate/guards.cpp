@@ -27,6 +27,13 @@ std::string describe_partner(const Model& model, const State& state) {
   return "a wall";
 }
 
+// Whether the deepest overlap has stayed beyond guards.max_overlap for longer
+// than guards.overlap_hold (0: any step beyond it).
+bool held_too_long(const Model& model, const State& state) {
+  const double held = static_cast<double>(state.overlap_beyond_steps) * model.time_step;
+  return state.overlap_beyond_steps > 0 && held > model.guards.overlap_hold * (1 + 1e-9);
+}
+
 }  // namespace
 
 void gather_diagnostics(const Model& model, State& state) {
@@ -71,20 +78,47 @@ void check_guards(const Model& model, const State& state) {
         << " m/s (guards.max_speed): " << describe_particle(state, d.fastest_particle);
     throw StepFault(out.str());
   }
-  if (d.max_overlap_fraction > model.guards.max_overlap_fraction) {
+  const GuardSettings& g = model.guards;
+  const bool hard = d.max_overlap_fraction > g.hard_overlap_fraction;
+  if (hard || held_too_long(model, state)) {
     std::ostringstream out;
-    out << "overlap of " << 100 * d.max_overlap_fraction << "% of the diameter, above the limit of "
-        << 100 * model.guards.max_overlap_fraction
-        << "% (guards.max_overlap): " << describe_particle(state, d.max_overlap_particle) << ", in contact with "
+    out << "overlap of " << 100 * d.max_overlap_fraction << "% of the diameter, ";
+    if (hard)
+      out << "above the hard limit of " << 100 * g.hard_overlap_fraction << "% (guards.hard_overlap)";
+    else
+      out << "and the deepest overlap beyond " << 100 * g.max_overlap_fraction << "% (guards.max_overlap) for "
+          << state.overlap_beyond_steps << " steps in a row, longer than guards.overlap_hold = " << g.overlap_hold
+          << " s";
+    out << ": " << describe_particle(state, d.max_overlap_particle) << ", in contact with "
         << describe_partner(model, state) << "; the time step may be too large or a wall moves too fast";
     throw StepFault(out.str());
   }
 }
 
-bool overlap_guard_trips(const Model& model, const State& state) {
-  double deepest = 0;
-  for (const BlockDiagnostics& b : state.work.block_diagnostics) deepest = std::max(deepest, b.max_overlap_fraction);
-  return deepest > model.guards.max_overlap_fraction;
+bool note_overlaps(const Model& model, State& state) {
+  StepWorkspace& w = state.work;
+  std::size_t deepest = 0;  // of equal blocks the first: the same on any thread count
+  for (std::size_t b = 1; b < w.block_diagnostics.size(); ++b)
+    if (w.block_diagnostics[b].max_overlap_fraction > w.block_diagnostics[deepest].max_overlap_fraction) deepest = b;
+  const double fraction = w.block_diagnostics.empty() ? 0 : w.block_diagnostics[deepest].max_overlap_fraction;
+  state.overlap_beyond_steps = fraction > model.guards.max_overlap_fraction ? state.overlap_beyond_steps + 1 : 0;
+  if (fraction > w.deepest_since_look.fraction) {
+    const BlockDiagnostics& b = w.block_diagnostics[deepest];
+    const ParticleStore& p = state.particles;
+    OverlapRecord& r = w.deepest_since_look;
+    r.fraction = fraction;
+    r.step = state.step;
+    r.time = state.time;
+    r.particle_id = p.id[b.max_overlap_particle];
+    r.position = p.position[b.max_overlap_particle];
+    r.radius = p.radius[b.max_overlap_particle];
+    r.with_wall = b.max_overlap_with_wall;
+    r.partner_id = r.with_wall ? b.max_overlap_partner : p.id[b.max_overlap_partner];
+    r.partner_position = r.with_wall ? Vec3{} : p.position[b.max_overlap_partner];
+    r.partner_radius = r.with_wall ? 0 : p.radius[b.max_overlap_partner];
+    if (fraction > w.deepest_of_run.fraction) w.deepest_of_run = r;
+  }
+  return fraction > model.guards.hard_overlap_fraction || held_too_long(model, state);
 }
 
 }  // namespace blendem

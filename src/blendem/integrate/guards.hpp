@@ -19,11 +19,14 @@ struct StepFault : std::runtime_error {
 void gather_diagnostics(const Model& model, State& state);
 
 // Throws StepFault, naming the particle, its partner and the limit, when a
-// guard of model.guards trips on state.diagnostics.
+// guard of model.guards trips on state.diagnostics and
+// state.overlap_beyond_steps.
 void check_guards(const Model& model, const State& state);
 
-// Whether check_guards' overlap test would trip on the forces just evaluated
-// (gather_diagnostics' maximum over the blocks, taken alone).
-bool overlap_guard_trips(const Model& model, const State& state);
+// After each step's forces: counts the steps in a row whose deepest overlap
+// lies beyond guards.max_overlap (state.overlap_beyond_steps), keeps where
+// the deepest contacts were (StepWorkspace::deepest_since_look and
+// deepest_of_run), and says whether check_guards' overlap test will trip.
+bool note_overlaps(const Model& model, State& state);
 
 }  // namespace blendem

@@ -20,9 +20,18 @@ struct NeighborSettings {
 };
 
 // Runtime guards: the step stops with a diagnostic when one trips.
+// Overlaps: a contact deeper than max_overlap_fraction (of the smaller
+// diameter) is a pinch that soft springs allow for a moment (a bead caught
+// by a blade against a wall); the run stops when the deepest overlap stays
+// beyond it for longer than overlap_hold, or at once beyond
+// hard_overlap_fraction, where a bead's centre nears the wall's surface or
+// the partner's and the contact is no longer a contact (docs/GUARDS.md).
 struct GuardSettings {
-  double max_overlap_fraction = 0.2;  // of the smaller diameter in the contact
-  double max_speed = 50;              // m/s
+  double max_overlap_fraction = 0.2;
+  double overlap_hold = 0.01;          // s
+  double hard_overlap_fraction = 0.5;
+  double report_overlap_fraction = 0.1;  // deeper ones are located in run.log
+  double max_speed = 50;                 // m/s
 };
 
 struct Model {

@@ -57,6 +57,20 @@ struct StepDiagnostics {
   std::uint32_t nan_particle = 0;
 };
 
+// The deepest contact over some steps and where it was, so that the log can
+// say where a mixer pinches its beads (app/overlap_log.hpp).
+struct OverlapRecord {
+  double fraction = 0;  // of the smaller diameter in the contact
+  std::uint64_t step = 0;
+  double time = 0;  // s
+  std::uint32_t particle_id = 0;
+  // The partner's stable id, or the wall shape's global index when with_wall.
+  std::uint32_t partner_id = 0;
+  bool with_wall = false;
+  Vec3 position, partner_position;  // m, at that step (partner_position: a bead's)
+  double radius = 0, partner_radius = 0;
+};
+
 enum Phase { kPhaseIntegrate, kPhaseNeighbor, kPhasePairForces, kPhaseWallForces, kPhaseChecks, kPhaseCount };
 inline constexpr const char* kPhaseNames[kPhaseCount] = {"integration", "neighbor build", "particle-particle forces",
                                                          "particle-wall forces", "checks"};
@@ -120,6 +134,10 @@ struct StepWorkspace {
   // there are any: a wake without sleepers is a system call all the same).
   std::uint32_t pair_sleepers = 0;
 
+  // The deepest contact since the run loop last looked, and since the run
+  // (or its resume) began; taken after each step's forces (note_overlaps).
+  OverlapRecord deepest_since_look, deepest_of_run;
+
   PhaseTimers timers;  // s a phase, since the workspace was made
 };
 
@@ -134,6 +152,9 @@ struct State {
   std::uint64_t rebuilds = 0;     // list builds so far (every resort_every-th re-sorts)
   std::vector<BodyLoad> loads;    // of the last force evaluation
   StepDiagnostics diagnostics;    // of the last force evaluation
+  // Steps in a row, up to the last, whose deepest overlap lay beyond
+  // guards.max_overlap: what the guard's hold is measured against.
+  std::uint64_t overlap_beyond_steps = 0;
 
   StepWorkspace work;  // not saved
 };

@@ -70,7 +70,8 @@ void advance(const Model& model, State& state, std::uint64_t steps) {
     advance_clock(model, state);
     keep_neighbors(model, state, moved, true);
     compute_forces(model, state);
-    if (s < steps && !overlap_guard_trips(model, state)) {
+    const bool overlap_trips = note_overlaps(model, state);
+    if (s < steps && !overlap_trips) {
       // Between two steps of the call the closing kick and the next step's
       // opening kick and drift are one pass over the particles; the guards
       // need a look only when it found trouble, and the diagnostics are
@@ -81,7 +82,7 @@ void advance(const Model& model, State& state, std::uint64_t steps) {
     }
     timed(state, kPhaseIntegrate, [&] { kick_and_scan(model, state); });
     checks(model, state);
-    if (s < steps) throw std::logic_error("overlap_guard_trips and check_guards disagree");
+    if (s < steps) throw std::logic_error("note_overlaps and check_guards disagree");
     return;
   }
 }
@@ -118,6 +119,7 @@ void prepare(const Model& model, State& state) {
     max_radius = std::max(max_radius, r);
     if (r != w.uniform_radius) w.uniform_radius = 0;
   }
+  w.deepest_since_look = w.deepest_of_run = OverlapRecord{};
   w.grid.configure(model.domain_min, model.domain_max, 2 * max_radius + model.neighbor.skin);
   update_poses(model, state);
   prepare_wall_culling(model, state);

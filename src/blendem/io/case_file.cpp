@@ -184,9 +184,19 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
     t->finish();
   }
   if (auto t = root.subtable("guards")) {
-    model.guards.max_overlap_fraction =
-        t->number("max_overlap", model.guards.max_overlap_fraction, {0, 1, true, false});
-    model.guards.max_speed = t->quantity("max_speed", dim::velocity, model.guards.max_speed, positive());
+    GuardSettings& g = model.guards;
+    g.max_overlap_fraction = t->number("max_overlap", g.max_overlap_fraction, {0, 1, true, false});
+    g.hard_overlap_fraction =
+        t->number("hard_overlap", std::max(g.hard_overlap_fraction, g.max_overlap_fraction), {0, 1, true, false});
+    if (g.hard_overlap_fraction < g.max_overlap_fraction) {
+      std::ostringstream why;
+      why << "is below max_overlap = " << g.max_overlap_fraction
+          << " (a run stops at once beyond hard_overlap, and after overlap_hold beyond max_overlap)";
+      t->fail("hard_overlap", why.str());
+    }
+    g.overlap_hold = t->quantity("overlap_hold", dim::time, g.overlap_hold, non_negative());
+    g.report_overlap_fraction = t->number("report_overlap", 0.5 * g.max_overlap_fraction, {0, 1, true, false});
+    g.max_speed = t->quantity("max_speed", dim::velocity, g.max_speed, positive());
     t->finish();
   }
   if (auto t = root.subtable("output")) {

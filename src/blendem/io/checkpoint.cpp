@@ -191,6 +191,7 @@ void write_checkpoint(const std::string& path, const State& state, std::uint64_t
   w.put(state.diagnostics.wall_contacts);
   w.put(state.diagnostics.max_overlap_fraction);
   w.put(state.diagnostics.max_speed);
+  w.put(state.overlap_beyond_steps);  // from version 3
 
   const std::vector<char>& payload = w.bytes();
   const std::vector<char> folder = record_bytes(record);
@@ -230,7 +231,7 @@ std::optional<FolderRecord> read_checkpoint(const std::string& path, std::uint64
   in.read(reinterpret_cast<char*>(&stored_case), 8);
   in.read(written_by, 16);
   if (!in || std::memcmp(magic, kMagic, 8) != 0) throw InputError(path + ": not a blendem checkpoint");
-  if (version != kCheckpointVersion && version != 1)
+  if (version < 1 || version > kCheckpointVersion)
     throw InputError(path + ": checkpoint format version " + std::to_string(version) + " (written by blendem " +
                      written_by + "); this blendem reads versions 1 to " + std::to_string(kCheckpointVersion));
   std::optional<FolderRecord> record;
@@ -317,6 +318,7 @@ std::optional<FolderRecord> read_checkpoint(const std::string& path, std::uint64
   r.get(s.diagnostics.wall_contacts);
   r.get(s.diagnostics.max_overlap_fraction);
   r.get(s.diagnostics.max_speed);
+  if (version >= 3) r.get(s.overlap_beyond_steps);
   if (!r.done()) throw InputError(path + ": corrupt checkpoint (trailing bytes)");
   // The checksum catches damage; these catch a file that is consistent but wrong.
   if (offsets.front() != 0 || offsets.back() != entries) throw InputError(path + ": corrupt checkpoint (neighbor list)");

@@ -12,8 +12,9 @@
 
 namespace blendem {
 
-// 2: the folder record. Version 1 is still read (without one).
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+// 2: the folder record; 3: the overlap guard's count (State::overlap_beyond_steps).
+// Versions 1 and 2 are still read (without them).
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 // What the run folder held when the checkpoint was written: a resume checks
 // the folder against it before it continues, so that a checkpoint copied in
