@@ -69,6 +69,10 @@ TEST(OverlapGuard, APinchShorterThanTheHoldIsTolerated) {
   EXPECT_LT(deepest, 0.36);
   EXPECT_GT(s.state.particles.velocity[0].y, 0);  // it rebounded
   EXPECT_EQ(s.state.overlap_beyond_steps, 0u);
+  // One stretch beyond the limit, some 100 steps of the ~210 of the contact.
+  EXPECT_EQ(s.state.work.overlap_excursions, 1u);
+  EXPECT_GT(s.state.work.longest_overlap_excursion, 60u);
+  EXPECT_LT(s.state.work.longest_overlap_excursion, 150u);
   // The deepest contact of the run, with where it was.
   const OverlapRecord& r = s.state.work.deepest_of_run;
   EXPECT_EQ(r.fraction, deepest);

@@ -1,9 +1,14 @@
 // Where the paper's case 3-3 pinches its beads deepest: in the 1 mm slot
-// between the ribbons' ends and the end walls (docs/GUARDS.md). A 1.5 mm bead
-// there overlaps the two faces by at least 0.25 mm (16.7% of d) each, which
-// is the geometry, not the grid: the baked blade's φ at the centres of the
-// beads touching it there is its mesh's exact distance to a few hundredths
-// of a millimetre.
+// between the end walls and the ribbons' ends and end rods (docs/GUARDS.md).
+// A 1.5 mm bead there overlaps the two faces by 0.25 mm (16.7% of d) each:
+// the geometry, not the grid, whose φ on the parts' faces is the mesh's exact
+// distance (at case 3-3's logged contacts: to 1 µm in the median). Where the parts of the blade meet (a ribbon's end and
+// its rod, a rod and the shaft) the union's φ has a kink that no trilinear
+// grid follows, and there the error is held to bounds: 0.1 mm in the slot
+// (the rods' corner with the shaft at the wall), 0.15 mm beside it (0.4
+// cells, the edge bound of sdf_grid_test.cpp). Where the grid lies below the
+// exact φ, that much is added to a pinch: an artefact of baking the blade as
+// one grid.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -30,10 +35,10 @@ TEST(RibbonEndSdf, TheBakedBladeIsExactInTheSlotAtTheEndWalls) {
   const SdfGridView view = grid.view();
   const TriangleBvh exact(mixer.blade);
   // Bead centres that fit the slot against the end wall (0 < z < R beside a
-  // ribbon's face at 1 mm) or touch a ribbon there, over every angle, at the
-  // radii of both ribbons, at both end walls.
+  // face at 1 mm) or touch the blade near it, over every angle, from the
+  // shaft to the outer ribbons, at both end walls.
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> angle(0, 2 * kPi), radius(0.024, 0.059), depth(0, 2.5e-3);
+  std::uniform_real_distribution<double> angle(0, 2 * kPi), radius(0.005, 0.059), depth(0, 2.5e-3);
   const double L = spec.casing_length;
   double worst = 0, worst_slot = 0;
   int samples = 0, in_slot = 0;
@@ -59,9 +64,8 @@ TEST(RibbonEndSdf, TheBakedBladeIsExactInTheSlotAtTheEndWalls) {
               samples, in_slot, worst * 1e3, worst_slot * 1e3, worst / (2 * kR) * 100);
   ASSERT_EQ(samples, 20000);
   EXPECT_GT(in_slot, 1000);
-  // 0.03 mm is 2% of d, against the 16.7% the slot forces: the grid's error
-  // cannot be what pinches the beads there.
-  EXPECT_LT(worst, 0.03e-3);
+  EXPECT_LT(worst_slot, 0.1e-3);
+  EXPECT_LT(worst, 0.15e-3);
 }
 
 }  // namespace

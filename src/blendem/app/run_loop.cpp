@@ -112,7 +112,12 @@ nlohmann::json summary_of(const RunSetup& s, const std::string& status, const st
       {"neighbor_rebuilds", state.rebuilds},
       {"max_overlap_fraction", state.diagnostics.max_overlap_fraction},
   };
-  if (state.work.deepest_of_run.fraction > 0) j["deepest_overlap"] = overlap_json(model, state.work.deepest_of_run);
+  if (state.work.deepest_of_run.fraction > 0) {
+    j["deepest_overlap"] = overlap_json(model, state.work.deepest_of_run);
+    j["deepest_overlap"]["excursions_beyond_max_overlap"] = state.work.overlap_excursions;
+    j["deepest_overlap"]["longest_excursion_s"] =
+        static_cast<double>(state.work.longest_overlap_excursion) * model.time_step;
+  }
   if (!failure.empty()) j["failure"] = failure;
   if (!s.fill.is_null()) j["fill"] = s.fill;
   for (int p = 0; p < kPhaseCount; ++p) j["phase_seconds"][kPhaseNames[p]] = state.work.timers.seconds[p];
@@ -360,9 +365,16 @@ int run_loop(RunSetup& s, const RunOptions& options) {
     spdlog::error("run stopped: {} ({})", e.what(), what_is_kept(true));
     code = kExitFailure;
   }
-  if (state.work.deepest_of_run.fraction > 0)
+  const StepWorkspace& w = state.work;
+  if (w.deepest_of_run.fraction > 0)
     spdlog::info("deepest overlap of the run{}: {}", s.resumed ? " since its resume" : "",
-                 describe_overlap(model, state.work.deepest_of_run));
+                 describe_overlap(model, w.deepest_of_run));
+  if (w.overlap_excursions > 0)
+    spdlog::info("the deepest overlap lay beyond guards.max_overlap = {}% {} times, the longest for {} steps ({:.3g} "
+                 "ms; the run stops beyond guards.overlap_hold = {:.3g} ms)",
+                 100 * model.guards.max_overlap_fraction, w.overlap_excursions, w.longest_overlap_excursion,
+                 1e3 * static_cast<double>(w.longest_overlap_excursion) * model.time_step,
+                 1e3 * model.guards.overlap_hold);
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const nlohmann::json summary =
       summary_of(s, status, failure, wall, state.step - first_step, leaks, core_share.share());

@@ -102,6 +102,8 @@ bool note_overlaps(const Model& model, State& state) {
     if (w.block_diagnostics[b].max_overlap_fraction > w.block_diagnostics[deepest].max_overlap_fraction) deepest = b;
   const double fraction = w.block_diagnostics.empty() ? 0 : w.block_diagnostics[deepest].max_overlap_fraction;
   state.overlap_beyond_steps = fraction > model.guards.max_overlap_fraction ? state.overlap_beyond_steps + 1 : 0;
+  if (state.overlap_beyond_steps == 1) ++w.overlap_excursions;
+  w.longest_overlap_excursion = std::max(w.longest_overlap_excursion, state.overlap_beyond_steps);
   if (fraction > w.deepest_since_look.fraction) {
     const BlockDiagnostics& b = w.block_diagnostics[deepest];
     const ParticleStore& p = state.particles;

@@ -137,6 +137,9 @@ struct StepWorkspace {
   // The deepest contact since the run loop last looked, and since the run
   // (or its resume) began; taken after each step's forces (note_overlaps).
   OverlapRecord deepest_since_look, deepest_of_run;
+  // Since then, the stretches of steps whose deepest overlap lay beyond
+  // guards.max_overlap, and the longest of them (steps).
+  std::uint64_t overlap_excursions = 0, longest_overlap_excursion = 0;
 
   PhaseTimers timers;  // s a phase, since the workspace was made
 };

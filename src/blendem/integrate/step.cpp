@@ -120,6 +120,7 @@ void prepare(const Model& model, State& state) {
     if (r != w.uniform_radius) w.uniform_radius = 0;
   }
   w.deepest_since_look = w.deepest_of_run = OverlapRecord{};
+  w.overlap_excursions = w.longest_overlap_excursion = 0;
   w.grid.configure(model.domain_min, model.domain_max, 2 * max_radius + model.neighbor.skin);
   update_poses(model, state);
   prepare_wall_culling(model, state);
