@@ -25,11 +25,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Half the inputs get a repaired header (payload size and checksum), so that
   // the mutations reach the payload's own checks instead of stopping at the
   // checksum; the other half exercise the header checks as they are.
-  if (size >= 56 && (data[size - 1] & 1)) {
+  // From version 2 a folder record of R bytes (R at offset 40) comes first,
+  // and the payload's hash is seeded with the record's.
+  std::uint32_t version = 0;
+  if (size >= 12) std::memcpy(&version, data + 8, 4);
+  std::uint64_t record = 0;
+  if (version >= 2 && size >= 48) std::memcpy(&record, data + 40, 8);
+  if (version < 2 && size >= 56 && (data[size - 1] & 1)) {
     const std::uint64_t payload_size = size - 56;
     const std::uint64_t hash = blendem::content_hash(bytes.data() + 56, payload_size);
     std::memcpy(bytes.data() + 40, &payload_size, 8);
     std::memcpy(bytes.data() + 48, &hash, 8);
+  } else if (version >= 2 && record <= 4096 && size >= 64 + record && (data[size - 1] & 1)) {
+    const std::uint64_t payload_size = size - 64 - record;
+    const std::uint64_t seed = blendem::content_hash(bytes.data() + 48, record);
+    const std::uint64_t hash = blendem::content_hash(bytes.data() + 64 + record, payload_size, seed);
+    std::memcpy(bytes.data() + 48 + record, &payload_size, 8);
+    std::memcpy(bytes.data() + 56 + record, &hash, 8);
   }
   write(path, bytes);
   try {
