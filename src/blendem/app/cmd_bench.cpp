@@ -20,6 +20,7 @@
 #include "blendem/io/case_file.hpp"
 #include "blendem/io/checkpoint.hpp"
 #include "blendem/io/vtk_output.hpp"
+#include "blendem/neighbor/pair_phase_plan.hpp"
 #include "blendem/perf/reference_bed.hpp"
 #include "blendem/perf/reference_mixer.hpp"
 
@@ -175,6 +176,19 @@ int bench_command(const BenchOptions& options) {
   std::printf("  pair phases           %zu for %zu blocks of %zu rows (%zu to %zu blocks a phase, in runs of %zu)\n",
               state.neighbors.phase_count(), reduce_block_count(state.particles.size()), kReduceBlock, fewest, most,
               longest_run);
+  // The plan's own schedule played out for more threads than this machine
+  // has: what the pair phase could gain if its blocks were the only limit
+  // (planned_makespan: blocks costed by their pairs, each waiting for those
+  // it depends on; docs/SCALING.md).
+  constexpr unsigned kPlannedWorkers[] = {1, 2, 4, 8, 16, 32, 64};
+  nlohmann::json planned;
+  std::printf("  planned pair speed-up ");
+  for (unsigned workers : kPlannedWorkers) {
+    const double speedup = workers / planned_makespan(state.neighbors, workers);
+    planned[std::to_string(workers)] = speedup;
+    std::printf(" %u: %.2f%s", workers, speedup, workers == kPlannedWorkers[6] ? "" : ",");
+  }
+  std::printf(" (threads: ×, the plan's schedule alone)\n");
   nlohmann::json out = {{"version", kVersion},
                         {"particles", state.particles.size()},
                         {"steps", options.steps},
@@ -185,6 +199,7 @@ int bench_command(const BenchOptions& options) {
                         {"bytes_per_particle", bytes / n},
                         {"bytes_per_particle_with_walls", (bytes + wall_bytes) / n},
                         {"contacts_per_particle", coordination}};
+  out["planned_pair_speedup"] = planned;
   out["bytes_per_particle_by_part"] = {
       {"particles", part_particles}, {"neighbor_list", part_list}, {"spring_carry", part_carry}, {"rest", part_rest}};
   std::printf("  phases (s per step, share):\n");
