@@ -49,5 +49,19 @@ TEST(Units, RejectsWrongDimensionsAndUnknownUnits) {
   EXPECT_FALSE(parse_quantity("inf m", error));
 }
 
+// A power that would overflow the dimension's exponents (found by the case
+// parser's fuzzer: "1GPa01943662879" times -2 for the time exponent).
+TEST(Units, RefusesPowersBeyondTwelve) {
+  std::string error;
+  EXPECT_DOUBLE_EQ(si("1 m12", {0, 12, 0, 0}), 1);
+  EXPECT_DOUBLE_EQ(si("1 m-12", {0, -12, 0, 0}), 1);
+  EXPECT_FALSE(parse_quantity("1 m13", error));
+  EXPECT_NE(error.find("power 13 in unit 'm13' is beyond ±12"), std::string::npos) << error;
+  EXPECT_FALSE(parse_quantity("1GPa01943662879", error));
+  EXPECT_NE(error.find("beyond ±12"), std::string::npos) << error;
+  EXPECT_FALSE(parse_quantity("1 s-99999999999", error));  // out of int range: a bad power
+  EXPECT_FALSE(error.empty());
+}
+
 }  // namespace
 }  // namespace blendem

@@ -30,6 +30,8 @@ constexpr UnitSymbol kUnits[] = {
     {"rpm", 2 * kPi / 60, dim::angular_velocity},
 };
 
+constexpr int kMaxUnitPower = 12;
+
 Dimension scaled(Dimension d, int p) { return {d.mass * p, d.length * p, d.time * p, d.angle * p}; }
 Dimension added(Dimension a, Dimension b) {
   return {a.mass + b.mass, a.length + b.length, a.time + b.time, a.angle + b.angle};
@@ -49,6 +51,12 @@ bool parse_factor(std::string_view text, double& factor, Dimension& d, std::stri
     auto [ptr, ec] = std::from_chars(power_text.data(), power_text.data() + power_text.size(), power);
     if (ec != std::errc() || ptr != power_text.data() + power_text.size()) {
       error = "bad power in unit " + in_quotes(text);
+      return false;
+    }
+    // No physical unit needs more; larger powers would overflow the dimension's exponents.
+    if (power < -kMaxUnitPower || power > kMaxUnitPower) {
+      error = "power " + std::to_string(power) + " in unit " + in_quotes(text) + " is beyond ±" +
+              std::to_string(kMaxUnitPower);
       return false;
     }
   }
