@@ -231,6 +231,11 @@ TEST_F(RunFolder, APlacementRegionOfBillionsOfSitesIsRefusedBeforeItIsBuilt) {
   text.replace(text.find("region_min = [0.001, 0.001, 0.001]"), 34, "region_min = [-1, -1, -1]");
   text.replace(text.find("region_max = [0.019, 0.03, 0.019]"), 33, "region_max = [1, 1, 1]");
   expect_refused(text, "lattice sites; at most 200000000 are searched");
+  // A region of 10⁴⁰ m a side (found by the case parser's fuzzer) overflowed the count.
+  text = edited("count = 500", "count = 1");
+  text.replace(text.find("region_min = [0.001, 0.001, 0.001]"), 34, "region_min = [-1e40, -1e40, -1e40]");
+  text.replace(text.find("region_max = [0.019, 0.03, 0.019]"), 33, "region_max = [1e40, 1e40, 1e40]");
+  expect_refused(text, "holds more than 10^19 lattice sites; at most 200000000 are searched");
 }
 
 // A run of the reference case that stops itself (SIGSTOP) once it has stepped

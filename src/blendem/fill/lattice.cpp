@@ -1,10 +1,14 @@
 #include "blendem/fill/lattice.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace blendem {
 
 namespace detail {
+
+constexpr double kMaxSitesAlongAxis = 1e12;
 
 LatticeAxes lattice_axes(const LatticeSpec& spec) {
   const Vec3 extent = spec.hi - spec.lo;
@@ -13,8 +17,11 @@ LatticeAxes lattice_axes(const LatticeSpec& spec) {
   a.step = spec.fcc ? spec.spacing / std::sqrt(2.0) : spec.spacing;
   // The small allowance keeps a region that is an exact multiple of the spacing
   // from losing its last row to rounding.
+  // Saturated far beyond any lattice that is placed (kMaxLatticeSites): a
+  // region of absurd size gets a count that the case refuses, not an overflow.
   const auto count_along = [&](double e) {
-    return e < 0 ? 0L : static_cast<long>(std::floor(e / a.step + 1e-9)) + 1;
+    if (!(e >= 0)) return 0L;
+    return static_cast<long>(std::min(std::floor(e / a.step + 1e-9) + 1, kMaxSitesAlongAxis));
   };
   a.nx = count_along(extent.x), a.ny = count_along(extent.y), a.nz = count_along(extent.z);
   return a;
@@ -24,6 +31,8 @@ LatticeAxes lattice_axes(const LatticeSpec& spec) {
 
 std::uint64_t lattice_site_count(const LatticeSpec& spec) {
   const detail::LatticeAxes a = detail::lattice_axes(spec);
+  const double sites = static_cast<double>(a.nx) * static_cast<double>(a.ny) * static_cast<double>(a.nz);
+  if (sites >= 1e19) return std::numeric_limits<std::uint64_t>::max();
   const auto n = static_cast<std::uint64_t>(a.nx) * static_cast<std::uint64_t>(a.ny) * static_cast<std::uint64_t>(a.nz);
   // fcc: the sites with x + y + z even, the larger half.
   return spec.fcc ? (n + 1) / 2 : n;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "blendem/contact/damping.hpp"
@@ -244,7 +245,10 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   if (const std::uint64_t sites = lattice_site_count(lattice); sites > kMaxLatticeSites)
     pt->fail(pt->has("region_min") ? "region_min" : "",
              "the placement region (" + std::string(pt->has("region_min") ? "" : "by default the whole domain, ") +
-                 "with this spacing) holds " + std::to_string(sites) + " lattice sites; at most " +
+                 "with this spacing) holds " +
+                 (sites == std::numeric_limits<std::uint64_t>::max() ? std::string("more than 10^19")
+                                                                     : std::to_string(sites)) +
+                 " lattice sites; at most " +
                  std::to_string(kMaxLatticeSites) + " are searched: give particles.region_min/max about the bed");
   pt->finish();
   domain.add(p.region_min, p.region_max);
