@@ -122,9 +122,14 @@ RibbonMixer build_ribbon_mixer(const RibbonMixerSpec& s) {
       {0.5 * s.outer_ribbon_diameter, s.outer_ribbon_width, lead, 0, L - lower_start - span},
       {0.5 * s.inner_ribbon_diameter, s.inner_ribbon_width, -lead, s.inner_phase, L - lower_start},
   };
-  for (const Ribbon& r : ribbons) {
+  m.shaft_radius = shaft_r;
+  m.ribbon_halves.resize(2);
+  for (std::size_t k = 0; k < ribbons.size(); ++k) {
+    const Ribbon& r = ribbons[k];
     const double centre = r.outer_radius - 0.5 * r.width;
-    append_mesh(m.blade, helical_sweep(stadium(centre, r.width, t, kArcPoints), r.theta0, turn, r.z0, r.lead, steps));
+    const TriangleMesh ribbon = helical_sweep(stadium(centre, r.width, t, kArcPoints), r.theta0, turn, r.z0, r.lead, steps);
+    append_mesh(m.blade, ribbon);
+    append_mesh(m.ribbon_halves[k / 2], ribbon);
     m.blade_parts_volume += turn * ((r.width - t) * t + 0.25 * kPi * t * t) * centre;
     // Rods at both ends and every half turn, from inside the shaft to the ribbon's middle.
     std::vector<double> rod_angles;
@@ -141,12 +146,18 @@ RibbonMixer build_ribbon_mixer(const RibbonMixerSpec& s) {
       const double th = r.theta0 + dtheta, z = r.z0 + r.lead * dtheta;
       const Vec3 dir{std::cos(th), std::sin(th), 0};
       const double start = 0.5 * shaft_r;
-      append_mesh(m.blade,
-                  cylinder_mesh(Vec3{0, 0, z} + start * dir, Vec3{0, 0, z} + centre * dir, rod_r, kRoundSegments));
+      const BladeRod rod{Vec3{0, 0, z} + start * dir, Vec3{0, 0, z} + centre * dir, rod_r};
+      append_mesh(m.blade, cylinder_mesh(rod.a, rod.b, rod_r, kRoundSegments));
+      m.rods.push_back(rod);
       m.blade_parts_volume += kPi * rod_r * rod_r * (centre - start);
     }
   }
   translate_mesh(m.blade, m.axis_point);
+  for (TriangleMesh& half : m.ribbon_halves) translate_mesh(half, m.axis_point);
+  for (BladeRod& rod : m.rods) {
+    rod.a += m.axis_point;
+    rod.b += m.axis_point;
+  }
   return m;
 }
 

@@ -43,8 +43,21 @@ const std::vector<MixerParameter>& ribbon_mixer_parameters();
 // outer, ...); throws std::invalid_argument naming the parameter.
 void check_ribbon_mixer(const RibbonMixerSpec& spec);
 
+// A rod of the blade: a solid cylinder with flat ends, a to b (m).
+struct BladeRod {
+  Vec3 a, b;
+  double radius = 0;
+};
+
 struct RibbonMixer {
-  TriangleMesh casing, blade;
+  TriangleMesh casing, blade;  // blade: the whole assembly (pictures, STL, bounds)
+  // The blade's parts as its walls are made of them, each its own contact so
+  // that no field has a kink where two parts meet: the ribbons of each half
+  // of the shaft (lower z, then upper: a grid each), the rods (analytic), the
+  // shaft (an analytic cylinder of shaft_radius about the axis).
+  std::vector<TriangleMesh> ribbon_halves;
+  std::vector<BladeRod> rods;
+  double shaft_radius = 0;
   double casing_volume = 0;  // m³, from the casing's own formula
   double blade_parts_volume = 0;  // m³, the sum of the parts' volumes (overlaps counted twice, as in the mesh)
   Vec3 axis_point;  // the shaft axis passes here along +z

@@ -99,6 +99,10 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
   WallSlots& slots = p.wall_pool[p.wall_set[i]];  // the caller gave the bead a set
   const Vec3 r_body = to_body_frame(pose, moving, r);
   for (unsigned s = first_shape; s < first_shape + shape_count; ++s) {
+    if (beyond_bounds(shapes[s], r_body, R)) {  // φ ≥ R: what sampling would find, unsampled
+      release_wall_slot(slots, static_cast<std::int16_t>(s));
+      continue;
+    }
     const DistanceSample sample = sample_shape(shapes[s], grids, r_body);
     if (sample.distance >= R) {
       release_wall_slot(slots, static_cast<std::int16_t>(s));

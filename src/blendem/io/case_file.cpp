@@ -60,7 +60,7 @@ Vec3 unit_vector(CaseTable& t, const std::string& key, Vec3 fallback) {
 
 void read_shape(CaseTable& t, std::vector<Shape>& shapes, Bounds& bounds, TriangleMesh& looks) {
   const std::string type =
-      t.choice("type", "", {"box_interior", "half_space", "cylinder_interior", "cylinder_exterior", "capsule"});
+      t.choice("type", "", {"box_interior", "half_space", "cylinder_interior", "cylinder_exterior", "capsule", "rod"});
   if (type == "box_interior") {
     const Vec3 lo = t.vector("min", dim::length, {});
     const Vec3 hi = t.vector("max", dim::length, {});
@@ -70,6 +70,14 @@ void read_shape(CaseTable& t, std::vector<Shape>& shapes, Bounds& bounds, Triang
     append_mesh(looks, box_mesh(lo, hi));
   } else if (type == "half_space") {
     shapes.push_back(half_space(t.vector("point", dim::length, {}), unit_vector(t, "normal", {0, 1, 0})));
+  } else if (type == "rod") {
+    const Vec3 a = t.vector("a", dim::length, {}), b = t.vector("b", dim::length, {});
+    const double r = t.quantity("radius", dim::length, 0, positive());
+    if (!(norm(b - a) > 0)) t.fail("b", "must differ from a (a rod has a length)");
+    const Shape s = rod(a, b, r);
+    shapes.push_back(s);
+    append_mesh(looks, cylinder_mesh(a, b, r, 24));
+    bounds.add(s.lo, s.hi);
   } else if (type == "capsule") {
     const Vec3 a = t.vector("a", dim::length, {}), b = t.vector("b", dim::length, {});
     const double r = t.quantity("radius", dim::length, 0, positive());
@@ -218,7 +226,7 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   walls.radius = 0.5 * d;
   std::vector<PendingMesh> pending;
   if (auto t = root.subtable("mixer")) {
-    c.mixer_clearances = ribbon_mixer_clearances(read_mixer(*t, walls, model, pending));
+    c.mixer_clearances = ribbon_mixer_clearances(read_mixer(*t, walls, model, pending, c.body_meshes));
     for (const Body& b : model.bodies) domain.add(b.bounds_min, b.bounds_max);
   }
   for (CaseTable& b : root.array_of_tables("body"))
@@ -297,7 +305,8 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   // Last, once every key is known to be good: baking takes seconds.
   bake_pending_meshes(pending, walls, model, options.bake);
   c.body_meshes.resize(model.bodies.size());
-  for (PendingMesh& p : pending) c.body_meshes[p.body] = std::move(p.mesh);
+  for (PendingMesh& p : pending)
+    if (p.part.empty()) c.body_meshes[p.body] = std::move(p.mesh);  // a part's body has its whole look already
   model.build_contact_laws();
   return c;
 }

@@ -86,7 +86,8 @@ void read_mesh_body(CaseTable& t, const WallContext& ctx, Model& model, std::vec
   t.finish();
 }
 
-RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending) {
+RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending,
+                           std::vector<TriangleMesh>& looks) {
   t.choice("type", "ribbon_mixer", {"ribbon_mixer"});
   RibbonMixerSpec spec;
   spec.box_casing = t.choice("casing", "trough", {"trough", "box"}) == "box";
@@ -99,28 +100,52 @@ RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, s
     const std::string what = e.what();
     t.fail(what.substr(0, what.find(':')), what.substr(what.find(':') + 2));
   }
-  PendingMesh casing, blade;
+  PendingMesh casing;
   read_grid_settings(t, ctx, casing);
-  blade.spacing = casing.spacing;
-  blade.band = casing.band;
   casing.side = "inside";
-  blade.side = "outside";
-  casing.table = blade.table = t.path();
+  casing.table = t.path();
   casing.body = add_grid_body(model, "casing", mixer.casing);
-  blade.body = add_grid_body(model, "blade", mixer.blade);
   casing.shape = model.bodies[casing.body].first_shape;
-  blade.shape = model.bodies[blade.body].first_shape;
+  // The blade as its parts (RibbonMixer): a ribbons grid for each half of the
+  // shaft, the shaft and the rods analytic, each bounded so that the wall
+  // kernel skips the parts a bead is far from.
+  std::vector<Shape> parts;
+  for (const TriangleMesh& half : mixer.ribbon_halves) {
+    Shape g;
+    g.kind = ShapeKind::grid;
+    g.bounded = true;
+    g.lo = half.bounds_min();
+    g.hi = half.bounds_max();
+    parts.push_back(g);
+  }
+  parts.push_back(cylinder_exterior(mixer.axis_point, {0, 0, 1}, mixer.shaft_radius));
+  for (const BladeRod& r : mixer.rods) parts.push_back(rod(r.a, r.b, r.radius));
+  const unsigned blade_body = add_body(model, "blade", parts, mixer.blade.bounds_min(), mixer.blade.bounds_max());
+  looks.resize(model.bodies.size());
+  looks[blade_body] = mixer.blade;
+  std::vector<PendingMesh> halves(mixer.ribbon_halves.size());
+  for (std::size_t k = 0; k < halves.size(); ++k) {
+    PendingMesh& h = halves[k];
+    h.body = blade_body;
+    h.shape = model.bodies[blade_body].first_shape + static_cast<unsigned>(k);
+    h.part = k == 0 ? "ribbons of the lower half" : "ribbons of the upper half";
+    h.spacing = casing.spacing;
+    h.band = casing.band;
+    h.side = "outside";
+    h.table = t.path();
+    h.mesh = std::move(mixer.ribbon_halves[k]);
+  }
   model.bodies[casing.body].is_container = true;
   casing.container_given = true;
   // Both bodies take the material's wall law unless the mixer gives its own.
   const Material& material = model.materials.materials.front();
   const double e = t.number("wall_restitution", material.wall_restitution, kRestitution);
   const double mu = t.number("wall_friction", material.wall_friction, non_negative());
-  for (unsigned b : {casing.body, blade.body}) {
+  for (unsigned b : {casing.body, blade_body}) {
     model.bodies[b].restitution = e;
     model.bodies[b].friction = mu;
   }
-  RotationMotion& m = model.bodies[blade.body].motion;
+  RotationMotion& m = model.bodies[blade_body].motion;
   m.enabled = true;
   m.axis_point = mixer.axis_point;
   m.axis = {0, 0, 1};
@@ -128,9 +153,8 @@ RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, s
   m.ramp_time = t.quantity("ramp", dim::time, 0, non_negative());
   m.start_time = t.quantity("start", dim::time, 0, non_negative());
   casing.mesh = std::move(mixer.casing);
-  blade.mesh = std::move(mixer.blade);
   pending.push_back(std::move(casing));
-  pending.push_back(std::move(blade));
+  for (PendingMesh& h : halves) pending.push_back(std::move(h));
   t.finish();
   return spec;
 }
@@ -156,10 +180,12 @@ void bake_pending_meshes(std::vector<PendingMesh>& pending, const WallContext& c
     try {
       grid = load_or_bake_sdf(p.mesh, settings, ctx.cache_dir);
     } catch (const std::invalid_argument& e) {
-      throw InputError(p.table + ": body '" + body.name + "': " + e.what());
+      throw InputError(p.table + ": body '" + body.name + "'" + (p.part.empty() ? "" : " (" + p.part + ")") + ": " +
+                       e.what());
     }
     model.shapes[p.shape].grid = model.add_grid(grid.grid);
-    spdlog::info("body '{}': SDF grid {} ({} bricks, {:.1f} MB, spacing {:.4g} mm)", body.name,
+    spdlog::info("body '{}'{}: SDF grid {} ({} bricks, {:.1f} MB, spacing {:.4g} mm)", body.name,
+                 p.part.empty() ? std::string() : " (" + p.part + ")",
                  grid.from_cache ? "read from the cache" : "baked", grid.grid->stored_bricks(),
                  grid.grid->bytes() / 1e6, p.spacing * 1e3);
   }

@@ -28,6 +28,7 @@ struct PendingMesh {
   double spacing = 0, band = 0;
   std::string table;      // for messages
   std::string file;       // the mesh file read
+  std::string part;       // which part of its body the mesh is, where the body has several
 };
 
 // The distance between two bodies' bounding boxes (0 where they overlap).
@@ -43,9 +44,11 @@ void read_rotation(CaseTable& r, RotationMotion& motion);
 void read_mesh_body(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending,
                     std::vector<std::string>& files);
 
-// [mixer] type = "ribbon_mixer": the casing and the turning blade.
-// Returns the mixer's spec (for its clearances).
-RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending);
+// [mixer] type = "ribbon_mixer": the casing and the turning blade (its parts
+// as shapes, its whole mesh into `looks`). Returns the mixer's spec (for its
+// clearances).
+RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, std::vector<PendingMesh>& pending,
+                           std::vector<TriangleMesh>& looks);
 
 // Decides "auto" sides, bakes or loads every grid and points the shapes at them
 // (with `bake` false, only decides the sides: for a reader that never steps).

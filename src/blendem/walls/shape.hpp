@@ -17,6 +17,7 @@ enum class ShapeKind : std::uint8_t {
   cylinder_interior,  // infinite cylinder; particles inside (a drum, a trough)
   cylinder_exterior,  // infinite solid cylinder; particles outside (a shaft)
   capsule,            // solid segment a–b swept by radius; particles outside
+  rod,                // solid finite cylinder a–b of radius, flat ends; particles outside
   grid,               // a baked SDF, Model::grids[grid] (from a mesh)
 };
 
@@ -26,7 +27,22 @@ struct Shape {
   Vec3 direction;  // unit: plane normal, cylinder axis; capsule: end b (m)
   double radius = 0;  // m: cylinder or capsule radius
   std::uint32_t grid = 0;  // grid: index into the model's grid views
+  // A box that holds the shape's solid (body frame), where `bounded`: a bead
+  // farther than its radius from the box cannot touch the shape, so the wall
+  // kernel skips it unsampled (a blade of many parts: rods, ribbon grids).
+  bool bounded = false;
+  Vec3 lo{}, hi{};
 };
+
+// Whether a bead centred at r_body, of radius `reach`, is beyond the box of a
+// bounded shape (never for an unbounded one): then φ ≥ reach, exactly.
+BLENDEM_HD inline bool beyond_bounds(const Shape& s, Vec3 r_body, double reach) {
+  if (!s.bounded) return false;
+  const auto out = [](double v, double lo, double hi) { return v < lo ? lo - v : (v > hi ? v - hi : 0.0); };
+  const double dx = out(r_body.x, s.lo.x, s.hi.x), dy = out(r_body.y, s.lo.y, s.hi.y),
+               dz = out(r_body.z, s.lo.z, s.hi.z);
+  return dx * dx + dy * dy + dz * dz >= reach * reach;
+}
 
 BLENDEM_HD inline DistanceSample sample_shape(const Shape& s, const SdfGridView* grids, Vec3 r_body) {
   switch (s.kind) {
@@ -58,6 +74,28 @@ BLENDEM_HD inline DistanceSample sample_shape(const Shape& s, const SdfGridView*
       const double dist = norm(d);
       const Vec3 unit = dist > 0 ? (1.0 / dist) * d : Vec3{0, 1, 0};
       return {dist - s.radius, unit};
+    }
+    case ShapeKind::rod: {
+      // Radial and axial distances from the solid: outside both, the corner's
+      // Euclidean distance; inside, the nearer face (exact either way).
+      const Vec3 ab = s.direction - s.point;
+      const double len = norm(ab);
+      const Vec3 u = (1.0 / len) * ab;
+      const Vec3 d = r_body - s.point;
+      const double t = dot(d, u);
+      const Vec3 radial = d - t * u;
+      const double rho = norm(radial);
+      const Vec3 out_r = rho > 0 ? (1.0 / rho) * radial
+                                 : (std::fabs(u.x) < 0.9 ? cross(u, Vec3{1, 0, 0}) : cross(u, Vec3{0, 1, 0}));
+      const Vec3 unit_r = rho > 0 ? out_r : (1.0 / norm(out_r)) * out_r;
+      const double dr = rho - s.radius;
+      const double da = t < 0.5 * len ? -t : t - len;  // beyond the nearer end face
+      const Vec3 unit_a = t < 0.5 * len ? -u : u;
+      if (dr <= 0 && da <= 0) return dr > da ? DistanceSample{dr, unit_r} : DistanceSample{da, unit_a};
+      if (da <= 0) return {dr, unit_r};
+      if (dr <= 0) return {da, unit_a};
+      const double dist = std::sqrt(dr * dr + da * da);
+      return {dist, (dr / dist) * unit_r + (da / dist) * unit_a};
     }
   }
   return {};
