@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "blendem/geometry/mesh_shapes.hpp"
 #include "blendem/geometry/triangle_bvh.hpp"
@@ -87,6 +88,26 @@ TEST(RodShape, ItsBoxIsNeverNearerThanItsSurface) {
   EXPECT_GT(skipped, 40000);
   EXPECT_GT(touching_near_box, 100);
   EXPECT_FALSE(beyond_bounds(cylinder_exterior({0, 0, 0}, {0, 0, 1}, 0.01), {1, 1, 1}, kReach));
+}
+
+// A body's φ skips the bounded shapes whose boxes are no nearer than the
+// least so far: the answer is the plain minimum's, bit for bit, inside
+// shapes too.
+TEST(RodShape, ABodysLeastDistanceIsThePlainMinimum) {
+  const std::vector<Shape> shapes = {cylinder_exterior({0, 0, 0}, {0, 0, 1}, 0.004), rod(kA, kB, kRadius),
+                                     rod({0, 0, 0.01}, {0.03, 0, 0.01}, 0.003), capsule({0, 0, 0.03}, {0, 0.03, 0.03}, 0.003),
+                                     rod({0, 0, 0.02}, {0, -0.03, 0.021}, 0.002)};
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> x(-0.04, 0.05), y(-0.04, 0.04), z(0.0, 0.06);
+  int inside = 0;
+  for (int k = 0; k < 50000; ++k) {
+    const Vec3 p{x(rng), y(rng), z(rng)};
+    double plain = INFINITY;
+    for (const Shape& s : shapes) plain = std::min(plain, sample_shape(s, nullptr, p).distance);
+    ASSERT_EQ(least_distance(shapes.data(), nullptr, 0, static_cast<unsigned>(shapes.size()), p), plain);
+    inside += plain < 0;
+  }
+  EXPECT_GT(inside, 500);
 }
 
 }  // namespace

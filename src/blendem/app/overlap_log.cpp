@@ -11,10 +11,7 @@ double gap_to_body(const Model& model, std::size_t b, Vec3 r, double radius, dou
   const Body& body = model.bodies[b];
   const BodyPose pose = body_pose(body, time);
   const Vec3 r_body = to_body_frame(pose, body.motion.enabled, r);
-  double phi = INFINITY;
-  for (unsigned s = body.first_shape; s < body.first_shape + body.shape_count; ++s)
-    phi = std::min(phi, sample_shape(model.shapes[s], model.grids.data(), r_body).distance);
-  return phi - radius;
+  return least_distance(model.shapes.data(), model.grids.data(), body.first_shape, body.shape_count, r_body) - radius;
 }
 
 double distance_from_axis(const RotationMotion& m, Vec3 r) {

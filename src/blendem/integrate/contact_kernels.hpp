@@ -98,9 +98,10 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
   const double R = p.radius[i];
   WallSlots& slots = p.wall_pool[p.wall_set[i]];  // the caller gave the bead a set
   const Vec3 r_body = to_body_frame(pose, moving, r);
+  const bool holds_springs = !slots.empty();
   for (unsigned s = first_shape; s < first_shape + shape_count; ++s) {
     if (beyond_bounds(shapes[s], r_body, R)) {  // φ ≥ R: what sampling would find, unsampled
-      release_wall_slot(slots, static_cast<std::int16_t>(s));
+      if (holds_springs) release_wall_slot(slots, static_cast<std::int16_t>(s));
       continue;
     }
     const DistanceSample sample = sample_shape(shapes[s], grids, r_body);

@@ -18,8 +18,8 @@ std::size_t count_leaks(const Model& model, const State& state) {
         return 1;
       const BodyPose& pose = poses[b];
       const Vec3 r_body = to_body_frame(pose, body.motion.enabled, r);
-      for (unsigned s = body.first_shape; s < body.first_shape + body.shape_count; ++s)
-        if (sample_shape(model.shapes[s], model.grids.data(), r_body).distance < 0) return 1;
+      if (least_distance(model.shapes.data(), model.grids.data(), body.first_shape, body.shape_count, r_body) < 0)
+        return 1;
     }
     return 0;
   });

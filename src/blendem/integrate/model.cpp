@@ -18,10 +18,7 @@ void Model::build_contact_laws() {
 
 double body_distance_at_rest(const Model& model, unsigned body, Vec3 r_world) {
   const Body& b = model.bodies[body];
-  double phi = std::numeric_limits<double>::infinity();
-  for (unsigned s = b.first_shape; s < b.first_shape + b.shape_count; ++s)
-    phi = std::min(phi, sample_shape(model.shapes[s], model.grids.data(), r_world).distance);
-  return phi;
+  return least_distance(model.shapes.data(), model.grids.data(), b.first_shape, b.shape_count, r_world);
 }
 
 void container_box(const Model& model, Vec3& lo, Vec3& hi) {

@@ -42,9 +42,8 @@ void measure_cull_budget(const Model& model, State& state) {
       const BodyPose& pose = state.work.poses[k];
       const Vec3 r = built[i];
       const Vec3 r_body = to_body_frame(pose, body.motion.enabled, r);
-      double phi = 1e30;
-      for (unsigned s = body.first_shape; s < body.first_shape + body.shape_count; ++s)
-        phi = std::min(phi, sample_shape(model.shapes[s], model.grids.data(), r_body).distance);
+      const double phi =
+          least_distance(model.shapes.data(), model.grids.data(), body.first_shape, body.shape_count, r_body);
       const double spare = phi - p.radius[i] - cull_margin(model, state, k);
       double budget = INFINITY;
       if (!(spare > 0)) {

@@ -106,10 +106,15 @@ RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, s
   casing.table = t.path();
   casing.body = add_grid_body(model, "casing", mixer.casing);
   casing.shape = model.bodies[casing.body].first_shape;
-  // The blade as its parts (RibbonMixer): a ribbons grid for each half of the
-  // shaft, the shaft and the rods analytic, each bounded so that the wall
-  // kernel skips the parts a bead is far from.
+  // The blade as its parts (RibbonMixer): the shaft and the rods analytic, a
+  // ribbons grid for each half of the shaft; the rods and grids bounded, so
+  // that the wall kernel skips the parts a bead is far from. The cheap ones
+  // first: a body's φ (least_distance) then skips the grids whose boxes are
+  // no nearer than the least so far.
   std::vector<Shape> parts;
+  parts.push_back(cylinder_exterior(mixer.axis_point, {0, 0, 1}, mixer.shaft_radius));
+  for (const BladeRod& r : mixer.rods) parts.push_back(rod(r.a, r.b, r.radius));
+  const unsigned first_grid = static_cast<unsigned>(parts.size());
   for (const TriangleMesh& half : mixer.ribbon_halves) {
     Shape g;
     g.kind = ShapeKind::grid;
@@ -118,8 +123,6 @@ RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, s
     g.hi = half.bounds_max();
     parts.push_back(g);
   }
-  parts.push_back(cylinder_exterior(mixer.axis_point, {0, 0, 1}, mixer.shaft_radius));
-  for (const BladeRod& r : mixer.rods) parts.push_back(rod(r.a, r.b, r.radius));
   const unsigned blade_body = add_body(model, "blade", parts, mixer.blade.bounds_min(), mixer.blade.bounds_max());
   looks.resize(model.bodies.size());
   looks[blade_body] = mixer.blade;
@@ -127,7 +130,7 @@ RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, s
   for (std::size_t k = 0; k < halves.size(); ++k) {
     PendingMesh& h = halves[k];
     h.body = blade_body;
-    h.shape = model.bodies[blade_body].first_shape + static_cast<unsigned>(k);
+    h.shape = model.bodies[blade_body].first_shape + first_grid + static_cast<unsigned>(k);
     h.part = k == 0 ? "ribbons of the lower half" : "ribbons of the upper half";
     h.spacing = casing.spacing;
     h.band = casing.band;

@@ -3,6 +3,7 @@
 // positive on the free side where particles live, negative inside wall
 // material) and its gradient, both in the body frame. A plain tagged struct
 // with a switch, not a class hierarchy, so the same code runs on a device.
+#include <cmath>
 #include <cstdint>
 
 #include "blendem/core/host_device.hpp"
@@ -34,17 +35,32 @@ struct Shape {
   Vec3 lo{}, hi{};
 };
 
-// Whether a bead centred at r_body, of radius `reach`, is beyond the box of a
-// bounded shape (never for an unbounded one): then φ ≥ reach, exactly.
-BLENDEM_HD inline bool beyond_bounds(const Shape& s, Vec3 r_body, double reach) {
-  if (!s.bounded) return false;
-  const auto out = [](double v, double lo, double hi) { return v < lo ? lo - v : (v > hi ? v - hi : 0.0); };
-  const double dx = out(r_body.x, s.lo.x, s.hi.x), dy = out(r_body.y, s.lo.y, s.hi.y),
-               dz = out(r_body.z, s.lo.z, s.hi.z);
-  return dx * dx + dy * dy + dz * dz >= reach * reach;
+// How far r_body lies outside a bounded shape's box along one axis (0 within).
+BLENDEM_HD inline double beyond_interval(double v, double lo, double hi) {
+  const double below = lo - v, beyond = v - hi, m = below > beyond ? below : beyond;
+  return m > 0 ? m : 0.0;
 }
 
-BLENDEM_HD inline DistanceSample sample_shape(const Shape& s, const SdfGridView* grids, Vec3 r_body) {
+// Whether r_body is at least `d` > 0 from the box of a bounded shape (never
+// for an unbounded one): then φ ≥ d, exactly. One axis decides most tests
+// (a blade's rods are thin slabs along the shaft), so each is tried alone first.
+BLENDEM_HD inline bool bounds_at_least(const Shape& s, Vec3 r_body, double d) {
+  if (!s.bounded) return false;
+  const double dz = beyond_interval(r_body.z, s.lo.z, s.hi.z);
+  if (dz >= d) return true;
+  const double dx = beyond_interval(r_body.x, s.lo.x, s.hi.x);
+  if (dx >= d) return true;
+  const double dy = beyond_interval(r_body.y, s.lo.y, s.hi.y);
+  return dx * dx + dy * dy + dz * dz >= d * d;
+}
+
+// Whether a bead centred at r_body, of radius `reach` > 0, cannot touch a
+// bounded shape: what sampling would find (φ ≥ reach), unsampled.
+BLENDEM_HD inline bool beyond_bounds(const Shape& s, Vec3 r_body, double reach) {
+  return bounds_at_least(s, r_body, reach);
+}
+
+BLENDEM_HD BLENDEM_FORCE_INLINE inline DistanceSample sample_shape(const Shape& s, const SdfGridView* grids, Vec3 r_body) {
   switch (s.kind) {
     case ShapeKind::grid:
       return sample_grid(grids[s.grid], r_body);
@@ -99,6 +115,21 @@ BLENDEM_HD inline DistanceSample sample_shape(const Shape& s, const SdfGridView*
     }
   }
   return {};
+}
+
+// A body's φ at r_body: the least over its shapes [first, first + count). A
+// bounded shape whose box is no nearer than the least so far is not sampled
+// (it cannot be lower), so the answer is exactly the plain minimum's.
+BLENDEM_HD inline double least_distance(const Shape* shapes, const SdfGridView* grids, unsigned first, unsigned count,
+                                        Vec3 r_body) {
+  double phi = INFINITY;
+  for (unsigned s = first; s < first + count; ++s) {
+    // φ of a shape is at least its box's distance (where φ ≤ 0: any distance above 0 will do).
+    if (bounds_at_least(shapes[s], r_body, phi > 0 ? phi : 1e-150)) continue;
+    const double d = sample_shape(shapes[s], grids, r_body).distance;
+    phi = d < phi ? d : phi;
+  }
+  return phi;
 }
 
 }  // namespace blendem
