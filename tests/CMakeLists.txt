@@ -57,6 +57,11 @@ add_test(NAME bench_output
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_output.py $<TARGET_FILE:blendem>
                  ${CMAKE_CURRENT_BINARY_DIR}/bench-work)
 
+# `blendem study --scheduler slurm` against a real Slurm started for the test.
+add_test(NAME slurm_study
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study/slurm_study.py $<TARGET_FILE:blendem>
+                 ${CMAKE_CURRENT_BINARY_DIR}/slurm-work)
+
 # A fixed case's series and indices against golden files, to round-off.
 add_test(NAME regression_fixed_case
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/compare.py $<TARGET_FILE:blendem>
@@ -79,6 +84,6 @@ foreach(target case_parser checkpoint mesh_reader sdf_file)
   list(APPEND BLENDEM_SCRIPT_TESTS fuzz_replay_${target})
 endforeach()
 
-set_tests_properties(vtk_read_back report_page study_runner coarse_grain_equivalence bench_output
+set_tests_properties(vtk_read_back report_page study_runner slurm_study coarse_grain_equivalence bench_output
                      regression_fixed_case layering layering_checker ${BLENDEM_SCRIPT_TESTS}
                      PROPERTIES ENVIRONMENT "${BLENDEM_TEST_ENVIRONMENT}")

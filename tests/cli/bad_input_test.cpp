@@ -82,8 +82,9 @@ TEST_F(BadCase, HardOverlapBelowTheHeldOne) {
   expect_located(check(edited("hard_overlap = 0.5", "hard_overlap = 0.1")), "guards.hard_overlap");
 }
 TEST_F(BadCase, OverlapHoldIsATime) {
-  expect_located(check(edited("overlap_hold = \"10 ms\"", "overlap_hold = \"10 mm\"")), "guards.overlap_hold");
-  expect_located(check(edited("overlap_hold = \"10 ms\"", "overlap_hold = \"-1 ms\"")), "guards.overlap_hold");
+  expect_located(check(edited("overlap_hold = \"none\"", "overlap_hold = \"10 mm\"")), "guards.overlap_hold");
+  expect_located(check(edited("overlap_hold = \"none\"", "overlap_hold = \"-1 ms\"")), "guards.overlap_hold");
+  expect_located(check(edited("overlap_hold = \"none\"", "overlap_hold = \"never\"")), "guards.overlap_hold");
 }
 TEST_F(BadCase, WrongType) { expect_located(check(edited("count = 500", "count = \"many\"")), "particles.count"); }
 TEST_F(BadCase, UnitOfWrongDimension) {

@@ -63,7 +63,8 @@ std::string fault_of(Impact& s) {
 TEST(OverlapGuard, APinchShorterThanTheHoldIsTolerated) {
   Impact s = impact(8.0);
   ASSERT_EQ(s.model.guards.max_overlap_fraction, 0.2);
-  ASSERT_EQ(s.model.guards.overlap_hold, 0.01);
+  ASSERT_TRUE(std::isinf(s.model.guards.overlap_hold));  // the default: a held pinch alone never stops a run
+  s.model.guards.overlap_hold = 0.01;
   const double deepest = run_through(s);
   EXPECT_GT(deepest, 0.3);  // well beyond the 20% limit, for some 100 steps
   EXPECT_LT(deepest, 0.36);
@@ -122,6 +123,19 @@ TEST(OverlapGuard, AnOverlapHeldUnderLoadStopsAfterTheHold) {
   EXPECT_NE(why.find("for 1001 steps in a row"), std::string::npos) << why;
   EXPECT_NEAR(s.state.diagnostics.max_overlap_fraction, 0.25, 1e-6);
   EXPECT_EQ(s.state.step, 1001u);
+}
+
+// The default: a pinch held by a load (as a blade holds a bead against a
+// wall for as long as it carries it) is counted and never stops the run.
+TEST(OverlapGuard, ByDefaultAHeldPinchIsReportedAndNeverStopsTheRun) {
+  Impact s = impact(0.0, 0.25 * 1.5e-3);
+  const double m = s.model.materials.materials[0].mass(), k = s.model.materials.materials[0].stiffness;
+  s.model.gravity = {0, -0.25 * 1.5e-3 * k / m, 0};
+  for (int n = 0; n < 20000; ++n) step(s.model, s.state);  // 20 ms, twice the former hold
+  EXPECT_NEAR(s.state.diagnostics.max_overlap_fraction, 0.25, 1e-6);
+  EXPECT_EQ(s.state.overlap_beyond_steps, 20000u);
+  EXPECT_EQ(s.state.work.overlap_excursions, 1u);
+  EXPECT_EQ(s.state.work.longest_overlap_excursion, 20000u);
 }
 
 TEST(OverlapGuard, AdvanceStopsAtTheSameStepAsStep) {

@@ -19,6 +19,7 @@
 #include "blendem/app/commands.hpp"
 #include "blendem/app/folder_lock.hpp"
 #include "blendem/app/signals.hpp"
+#include "blendem/app/study_slurm.hpp"
 #include "blendem/core/atomic_file.hpp"
 #include "blendem/core/input_error.hpp"
 #include "blendem/io/case_file.hpp"
@@ -120,6 +121,7 @@ int study_command(const StudyOptions& options) {
       return kExitBadInput;
     }
   }
+  const bool slurm = options.scheduler == "slurm";
   const int parallel = options.parallel > 0 ? options.parallel : plan.parallel;
   const int threads = options.threads > 0 ? options.threads : plan.threads;
   try {
@@ -129,15 +131,22 @@ int study_command(const StudyOptions& options) {
     std::fprintf(stderr, "blendem: error: %s\n", e.what());
     return kExitBadInput;
   }
+  if (options.status) {
+    std::vector<StudyJob> list;
+    for (const StudyCase& c : plan.cases) list.push_back({c.name, c.file, out / c.name});
+    return print_study_status(plan.name, out, list);
+  }
   // One study at a time in a folder (each case's run locks its own folder
   // too); a held folder is refused before anything is written into it.
   std::error_code ec;
   try {
-    if (fs::is_directory(out, ec)) lock_folder_if_locked(out.string());
+    // --report writes only the reports, each file atomically: it runs beside
+    // a submission or a study that holds the folder (Slurm's report job).
+    if (fs::is_directory(out, ec) && !options.report) lock_folder_if_locked(out.string());
     fs::create_directories(out / "cases", ec);
     fs::create_directories(out / "logs", ec);
     if (ec) throw InputError(out.string() + ": cannot create the study folder: " + ec.message());
-    lock_folder(out.string());
+    if (!options.report) lock_folder(out.string());
   } catch (const InputError& e) {
     std::fprintf(stderr, "blendem: error: %s\n", e.what());
     return kExitBadInput;
@@ -174,14 +183,18 @@ int study_command(const StudyOptions& options) {
   }
   std::size_t to_run = 0;
   for (const Job& j : jobs) to_run += j.action != Action::skip;
-  std::printf("study %s: %zu cases (%zu finished already), %d at a time with %d threads each; output in %s\n",
-              plan.name.c_str(), jobs.size(), jobs.size() - to_run, parallel, threads, out.c_str());
+  if (slurm)
+    std::printf("study %s: %zu cases (%zu finished already), as Slurm jobs of %d threads each; output in %s\n",
+                plan.name.c_str(), jobs.size(), jobs.size() - to_run, threads, out.c_str());
+  else
+    std::printf("study %s: %zu cases (%zu finished already), %d at a time with %d threads each; output in %s\n",
+                plan.name.c_str(), jobs.size(), jobs.size() - to_run, parallel, threads, out.c_str());
   // Cases at once times threads each beyond the cores: every run waits on the
   // others' threads at each phase of its step (a 2-thread run that took 35 s
   // alone took 307 s beside another on a 2-core machine).
   const long at_once = static_cast<long>(std::min<std::size_t>(static_cast<std::size_t>(parallel), to_run));
   const long cores = usable_cores();
-  if (cores > 0 && at_once * threads > cores)
+  if (!slurm && !options.report && cores > 0 && at_once * threads > cores)
     std::fprintf(stderr,
                  "blendem: warning: %ld cases at once with %d threads each on %ld cores: each will run slower than "
                  "alone; keep parallel × threads within the cores\n",
@@ -193,6 +206,21 @@ int study_command(const StudyOptions& options) {
                                              : "run");
   if (options.dry_run) return kExitOk;
   std::fflush(stdout);
+  if (slurm && !options.report) {
+    std::vector<StudyJob> list;
+    for (const Job& j : jobs)
+      list.push_back({j.c.name, j.c.file, j.out,
+                      j.action == Action::skip     ? StudyJob::Action::skip
+                      : j.action == Action::resume ? StudyJob::Action::resume
+                                                   : StudyJob::Action::fresh});
+    return submit_study_to_slurm(plan, options.study_file, out, list, threads);
+  }
+  if (options.report)  // nothing runs: the reports of what has finished
+    for (Job& j : jobs) {
+      const std::string status = run_status(j.out);
+      j.status = status.empty() ? "not run" : status;
+      if (j.action != Action::skip) j.action = Action::skip;
+    }
 
   install_stop_handlers();
   const std::string exe = self_exe();
@@ -265,6 +293,12 @@ int study_command(const StudyOptions& options) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "blendem: error: study report: %s\n", e.what());
     return kExitFailure;
+  }
+  if (options.report) {
+    if (interrupted + failed > 0)
+      std::printf("%d of %zu cases not finished (their state: blendem study %s --status)\n", interrupted + failed,
+                  jobs.size(), options.study_file.c_str());
+    return kExitOk;
   }
   if (stopping || interrupted) {
     std::printf("%d cases not finished; continue with the same command: blendem study %s%s%s\n", interrupted,

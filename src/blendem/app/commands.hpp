@@ -51,6 +51,9 @@ struct StudyOptions {
   std::string study_file, out_dir;
   int parallel = 0, threads = 0;  // 0: the study file's
   bool dry_run = false;
+  std::string scheduler = "local";  // "local": child processes here; "slurm": one batch job a case
+  bool status = false;  // print each case's state, run nothing
+  bool report = false;  // build the reports of the finished cases, run nothing
 };
 int study_command(const StudyOptions& options);
 

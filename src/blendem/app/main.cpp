@@ -149,7 +149,10 @@ int main(int argc, char** argv) {
       "(every combination), `parallel` cases at a time with `threads` threads each. Each case runs in\n"
       "OUT/<case name>/ (its log in OUT/logs/); a finished case is skipped and a stopped one resumed, so the\n"
       "same command continues a study. At the end: each case's report, and OUT/report.html and\n"
-      "OUT/summary.csv across the cases. The keys of a study file are in cases/quick/study.toml.");
+      "OUT/summary.csv across the cases. The keys of a study file are in cases/quick/study.toml.\n"
+      "With --scheduler slurm each case to run is submitted as a Slurm batch job instead (its resources from\n"
+      "the study's [slurm] table and `threads`), and one more job builds the reports after them; a job that\n"
+      "reaches its time limit checkpoints, and the same command again resumes it. --status shows each case.");
   study_cmd->add_option("study", study.study_file, "study file (TOML)")->required();
   study_cmd->add_option("--out,-o", study.out_dir, "study folder (default: out/<study name>)");
   study_cmd->add_option("--parallel,-j", study.parallel, "cases at a time (default: the study's `parallel`)")
@@ -157,6 +160,11 @@ int main(int argc, char** argv) {
   study_cmd->add_option("--threads,-t", study.threads, "threads per case (default: the study's `threads`)")
       ->check(CLI::Range(1, 4096));
   study_cmd->add_flag("--dry-run", study.dry_run, "list the cases and what would be done, run nothing");
+  study_cmd->add_option("--scheduler", study.scheduler, "local (child processes here; default) or slurm (sbatch)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  study_cmd->add_flag("--status", study.status,
+                      "show each case's state (finished, stopped with a checkpoint, queued or running), run nothing");
+  study_cmd->add_flag("--report", study.report, "build the reports of the finished cases, run nothing");
 
   try {
     app.parse(argc, argv);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "blendem/integrate/guards.hpp"
+
 namespace blendem {
 namespace {
 
@@ -19,12 +21,6 @@ double distance_from_axis(const RotationMotion& m, Vec3 r) {
   return norm(d - dot(d, m.axis) * m.axis);
 }
 
-std::string body_of_shape(const Model& model, std::uint32_t shape) {
-  for (const Body& b : model.bodies)
-    if (shape >= b.first_shape && shape < b.first_shape + b.shape_count)
-      return "wall '" + b.name + "' (its shape " + std::to_string(shape - b.first_shape) + ")";
-  return "a wall";
-}
 
 std::string mm(double metres) {
   char buf[32];
@@ -66,7 +62,7 @@ std::string describe_overlap(const Model& model, const OverlapRecord& r) {
   std::snprintf(head, sizeof head, "%.1f%% of d at t = %.6g s (step %llu): ", 100 * r.fraction, r.time,
                 static_cast<unsigned long long>(r.step));
   std::string out = head + ("bead " + std::to_string(r.particle_id) + " at " + at(r.position) + " with ");
-  out += r.with_wall ? body_of_shape(model, r.partner_id)
+  out += r.with_wall ? describe_wall_shape(model, r.partner_id)
                      : "bead " + std::to_string(r.partner_id) + " at " + at(r.partner_position);
   out += "; " + where(model, r.particle_id, r.position, r.radius, r.time);
   if (!r.with_wall) out += "; " + where(model, r.partner_id, r.partner_position, r.partner_radius, r.time);
@@ -79,7 +75,7 @@ nlohmann::json overlap_json(const Model& model, const OverlapRecord& r) {
                       {"step", r.step},
                       {"bead", bead_json(model, r.particle_id, r.position, r.radius, r.time)}};
   if (r.with_wall)
-    j["wall"] = body_of_shape(model, r.partner_id);
+    j["wall"] = describe_wall_shape(model, r.partner_id);
   else
     j["partner"] = bead_json(model, r.partner_id, r.partner_position, r.partner_radius, r.time);
   return j;

@@ -371,10 +371,12 @@ int run_loop(RunSetup& s, const RunOptions& options) {
                  describe_overlap(model, w.deepest_of_run));
   if (w.overlap_excursions > 0)
     spdlog::info("the deepest overlap lay beyond guards.max_overlap = {}% {} times, the longest for {} steps ({:.3g} "
-                 "ms; the run stops beyond guards.overlap_hold = {:.3g} ms)",
+                 "ms; {})",
                  100 * model.guards.max_overlap_fraction, w.overlap_excursions, w.longest_overlap_excursion,
                  1e3 * static_cast<double>(w.longest_overlap_excursion) * model.time_step,
-                 1e3 * model.guards.overlap_hold);
+                 std::isfinite(model.guards.overlap_hold)
+                     ? fmt::format("the run stops beyond guards.overlap_hold = {:.3g} ms", 1e3 * model.guards.overlap_hold)
+                     : std::string("reported, never stopped on: guards.overlap_hold = \"none\"; docs/GUARDS.md"));
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const nlohmann::json summary =
       summary_of(s, status, failure, wall, state.step - first_step, leaks, core_share.share());

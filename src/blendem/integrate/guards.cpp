@@ -18,13 +18,25 @@ std::string describe_particle(const State& state, std::uint32_t i) {
   return out.str();
 }
 
+}  // namespace
+
+std::string describe_wall_shape(const Model& model, std::uint32_t shape) {
+  static constexpr const char* kKinds[] = {"a half-space", "a cylinder (inside)", "a cylinder (outside)", "a capsule",
+                                           "a rod", "a mesh grid"};
+  static_assert(sizeof kKinds / sizeof kKinds[0] == static_cast<std::size_t>(ShapeKind::grid) + 1);
+  for (const Body& b : model.bodies)
+    if (shape >= b.first_shape && shape < b.first_shape + b.shape_count)
+      return "wall '" + b.name + "' (its shape " + std::to_string(shape - b.first_shape) + ": " +
+             kKinds[static_cast<std::size_t>(model.shapes[shape].kind)] + ")";
+  return "a wall";
+}
+
+namespace {
+
 std::string describe_partner(const Model& model, const State& state) {
   const StepDiagnostics& d = state.diagnostics;
   if (!d.max_overlap_with_wall) return "particle id " + std::to_string(state.particles.id[d.max_overlap_partner]);
-  for (const Body& b : model.bodies)
-    if (d.max_overlap_partner >= b.first_shape && d.max_overlap_partner < b.first_shape + b.shape_count)
-      return "wall '" + b.name + "' (its shape " + std::to_string(d.max_overlap_partner - b.first_shape) + ")";
-  return "a wall";
+  return describe_wall_shape(model, d.max_overlap_partner);
 }
 
 // Whether the deepest overlap has stayed beyond guards.max_overlap for longer

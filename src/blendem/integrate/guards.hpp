@@ -2,7 +2,9 @@
 // The end of a step: the blocks' partial diagnostics and body loads summed in
 // block order (the same on any thread count), and the guards that stop a run
 // that has gone wrong (NaN, runaway speed, overlap too deep).
+#include <cstdint>
 #include <stdexcept>
+#include <string>
 
 #include "blendem/integrate/model.hpp"
 #include "blendem/integrate/state.hpp"
@@ -22,6 +24,10 @@ void gather_diagnostics(const Model& model, State& state);
 // guard of model.guards trips on state.diagnostics and
 // state.overlap_beyond_steps.
 void check_guards(const Model& model, const State& state);
+
+// A wall shape by its body and what it is, for messages: "wall 'blade' (its
+// shape 3: a rod)".
+std::string describe_wall_shape(const Model& model, std::uint32_t shape);
 
 // After each step's forces: counts the steps in a row whose deepest overlap
 // lies beyond guards.max_overlap (state.overlap_beyond_steps), keeps where

@@ -2,6 +2,7 @@
 // The model: everything a case fixes before the run (materials, bodies and
 // their shapes, Δt, gravity, neighbor and guard settings). Kernels read it by
 // const reference; it never changes during a run.
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,14 +22,15 @@ struct NeighborSettings {
 
 // Runtime guards: the step stops with a diagnostic when one trips.
 // Overlaps: a contact deeper than max_overlap_fraction (of the smaller
-// diameter) is a pinch that soft springs allow for a moment (a bead caught
-// by a blade against a wall); the run stops when the deepest overlap stays
-// beyond it for longer than overlap_hold, or at once beyond
-// hard_overlap_fraction, where a bead's centre nears the wall's surface or
-// the partner's and the contact is no longer a contact (docs/GUARDS.md).
+// diameter) is a pinch that soft springs allow (a bead caught by a blade
+// against a wall, for as long as the blade carries it): it is reported, and
+// the run stops at once beyond hard_overlap_fraction, where a bead's centre
+// nears the wall's surface or the partner's and the contact is no longer a
+// contact; with a finite overlap_hold, also when the deepest overlap stays
+// beyond max_overlap_fraction for longer than that (docs/GUARDS.md).
 struct GuardSettings {
   double max_overlap_fraction = 0.2;
-  double overlap_hold = 0.01;          // s
+  double overlap_hold = INFINITY;      // s; infinite: never stop on a held overlap alone
   double hard_overlap_fraction = 0.5;
   double report_overlap_fraction = 0.1;  // deeper ones are located in run.log
   double max_speed = 50;                 // m/s

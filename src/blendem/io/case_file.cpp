@@ -203,7 +203,11 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
           << " (a run stops at once beyond hard_overlap, and after overlap_hold beyond max_overlap)";
       t->fail("hard_overlap", why.str());
     }
-    g.overlap_hold = t->quantity("overlap_hold", dim::time, g.overlap_hold, non_negative());
+    // "none" (the default): a held overlap is reported and never stops the run alone.
+    if (t->holds_word("overlap_hold", "none"))
+      t->accept("overlap_hold");
+    else
+      g.overlap_hold = t->quantity("overlap_hold", dim::time, g.overlap_hold, non_negative());
     g.report_overlap_fraction = t->number("report_overlap", 0.5 * g.max_overlap_fraction, {0, 1, true, false});
     g.max_speed = t->quantity("max_speed", dim::velocity, g.max_speed, positive());
     t->finish();

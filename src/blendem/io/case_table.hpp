@@ -41,6 +41,11 @@ class CaseTable {
   // An array of plain numbers, each in range.
   std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback, Range range = {});
   bool has(const std::string& key) const { return table_.contains(key); }
+  // Whether the key holds exactly this string (a word such as "none" where a quantity may stand).
+  bool holds_word(const std::string& key, const std::string& word) const {
+    const auto* s = table_.get_as<std::string>(key);
+    return s && s->get() == word;
+  }
   // Marks a key that the caller reads from the raw table itself as known.
   void accept(const std::string& key) { read_.insert(key); }
 

@@ -185,6 +185,25 @@ StudyPlan read_study(const std::string& file) {
     }
   }
   if (plan.cases.empty()) root.fail("", "the study has no cases: give cases = [...] or base and [matrix]");
+  if (auto slurm = root.subtable("slurm")) {
+    if (auto limit = slurm->optional_quantity("time_limit", dim::time, positive())) plan.slurm.time_limit = *limit;
+    plan.slurm.partition = slurm->text("partition", "");
+    // One process a case: a case across ranks (MPI) is not built yet.
+    if (slurm->integer("ranks", 1, 1, 1 << 20) != 1)
+      slurm->fail("ranks", "this build runs each case as one process (threads = cores of one node); give ranks = 1");
+    if (slurm->has("sbatch_options")) {
+      slurm->accept("sbatch_options");
+      const toml::array* list = root_table["slurm"]["sbatch_options"].as_array();
+      if (!list) slurm->fail("sbatch_options", "must be an array of sbatch options (strings)");
+      for (const toml::node& n : *list) {
+        const auto* o = n.as_string();
+        if (!o || o->get().empty() || o->get()[0] != '-')
+          slurm->fail("sbatch_options", "every entry must be an sbatch option, as \"--account=proj\"");
+        plan.slurm.sbatch_options.push_back(o->get());
+      }
+    }
+    slurm->finish();
+  }
   root.text("description", "");
   root.finish();
   return plan;

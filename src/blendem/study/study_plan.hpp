@@ -14,10 +14,19 @@ struct StudyCase {
   std::string text;  // its TOML text (a matrix case; empty for an explicit one)
 };
 
+// What each case's job asks of a Slurm cluster (`[slurm]`; `blendem study
+// --scheduler slurm`): one process per case, `threads` cores for it.
+struct SlurmSettings {
+  double time_limit = 0;  // s, each job's; 0: the partition's default
+  std::string partition;  // empty: the cluster's default
+  std::vector<std::string> sbatch_options;  // passed to sbatch as they are (e.g. "--account=proj")
+};
+
 struct StudyPlan {
   std::string name, file;
   int parallel = 1;   // cases at a time
   int threads = 1;    // OpenMP threads of each case
+  SlurmSettings slurm;
   std::vector<StudyCase> cases;
 };
 
