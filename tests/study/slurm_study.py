@@ -107,6 +107,9 @@ def wait_for(what, condition, timeout):
             return True
         time.sleep(0.5)
     check(False, f"{what} within {timeout} s")
+    print(subprocess.run(["squeue", "--format=%i %j %T %r"], env=env, capture_output=True, text=True).stdout)
+    for log in ["slurmctld.log", "slurmd.log"]:
+        print(log, open(os.path.join(cluster, log), errors="replace").read()[-3000:])
     return False
 
 
@@ -158,7 +161,7 @@ base = "base.toml"
 time_limit = "10 min"
 """)
     out = os.path.join(work, "out")
-    cases = ["tiny_simulation.time_step1e-5s", "tiny_simulation.time_step1.1e-5s"]
+    cases = ["tiny_time_step1e-5s", "tiny_time_step1.1e-5s"]
 
     # Submitted: two case jobs and the report job after them.
     r = study("--scheduler", "slurm")
@@ -171,7 +174,8 @@ time_limit = "10 min"
 
     # A second submission while they wait or run submits nothing again.
     r = study("--scheduler", "slurm")
-    check(r.returncode == 0 and r.stdout.count("already") == 2, f"a second submission skips the queued jobs: {r.stdout}")
+    check(r.returncode == 0 and r.stdout.count("already queued") + r.stdout.count("already running") == 2 and "submitted as job" not in r.stdout,
+          f"a second submission skips the queued jobs and their report job (exit {r.returncode}): {r.stdout}")
 
     # Cancel the second case once it is running: it checkpoints on the SIGTERM.
     second = os.path.join(out, cases[1])

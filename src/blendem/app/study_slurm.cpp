@@ -204,6 +204,8 @@ int submit_study_to_slurm(const StudyPlan& plan, const std::string& study_file, 
   std::vector<std::string> known;
   for (const auto& [name, id] : record["cases"].items())
     if (id.is_string()) known.push_back(id.get<std::string>());
+  const std::string report_job = record.value("report", "");
+  if (!report_job.empty()) known.push_back(report_job);
   std::string error;
   const std::map<std::string, std::string> states = queue_states(known, dir, error);
   if (!error.empty()) {
@@ -248,6 +250,12 @@ int submit_study_to_slurm(const StudyPlan& plan, const std::string& study_file, 
     std::printf("nothing to submit: every case has finished; the reports: blendem study %s --report\n",
                 study_file.c_str());
     return kExitOk;
+  }
+  if (submitted == 0) {
+    if (auto it = states.find(report_job); !report_job.empty() && it != states.end() && waiting_or_running(it->second)) {
+      std::printf("nothing new to submit; the reports follow as job %s\n", report_job.c_str());
+      return kExitOk;
+    }
   }
   // The reports, once every case's job has ended (however it ended).
   const fs::path report_script = dir / "report.sh";
