@@ -18,7 +18,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from cli_cases import Checks, paddle_box_walls  # noqa: E402
+from cli_cases import Checks, tiny_paddle_case  # noqa: E402
 
 exe, work = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 shutil.rmtree(work, ignore_errors=True)
@@ -131,25 +131,7 @@ try:
         raise SystemExit(1)
 
     with open(os.path.join(work, "base.toml"), "w") as f:
-        f.write("""name = "tiny"
-[simulation]
-duration = "0.5 s"
-[particles]
-count = 1500
-region_min = ["1 mm", "1 mm", "1 mm"]
-region_max = ["24 mm", "30 mm", "24 mm"]
-lattice = "fcc"
-spacing = "1.6 mm"
-jitter = "0.02 mm"
-[fill]
-settle = false
-[analysis]
-interval = "0.05 s"
-ratios = [27]
-[output]
-snapshot_interval = "0.05 s"
-vtk = false
-""" + paddle_box_walls(25, 40, 4, 4, 1.5, 300))
+        f.write(tiny_paddle_case(0.5, 0.05))
     study_file = os.path.join(work, "study.toml")
     with open(study_file, "w") as f:
         f.write("""name = "slurm_study"

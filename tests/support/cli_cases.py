@@ -31,6 +31,31 @@ name = "paddle"
 """
 
 
+def tiny_paddle_case(duration_s, interval_s):
+    """A case of 1500 Table 1 beads packed in the paddle box, unsettled, the
+    paddle at 300 rpm: `duration_s` long, indices and snapshots every
+    `interval_s`, no VTK (the study tests' base case)."""
+    return f"""name = "tiny"
+[simulation]
+duration = "{duration_s:g} s"
+[particles]
+count = 1500
+region_min = ["1 mm", "1 mm", "1 mm"]
+region_max = ["24 mm", "30 mm", "24 mm"]
+lattice = "fcc"
+spacing = "1.6 mm"
+jitter = "0.02 mm"
+[fill]
+settle = false
+[analysis]
+interval = "{interval_s:g} s"
+ratios = [27]
+[output]
+snapshot_interval = "{interval_s:g} s"
+vtk = false
+""" + paddle_box_walls(25, 40, 4, 4, 1.5, 300)
+
+
 class Checks:
     def __init__(self):
         self.failures = []
