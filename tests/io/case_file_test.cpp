@@ -103,6 +103,48 @@ TEST(CaseFile, MixerWallsTakeTheMaterialsWallLawUnlessTheMixerGivesOne) {
   }
 }
 
+// The mixer's blade as its parts: the shaft, a rod for each end and half turn
+// of each ribbon, and a ribbons grid for each half of the shaft, the rods and
+// grids bounded; and a rod as a case's own shape, one of no length refused.
+TEST(CaseFile, TheMixersBladeIsMadeOfItsParts) {
+  CaseLoadOptions options;
+  options.bake = false;
+  const Case c = load_case_text("[particles]\ncount = 10\n[mixer]\ntype = \"ribbon_mixer\"\n", "mixer.toml", options);
+  ASSERT_EQ(c.model.bodies.size(), 2u);
+  const Body& blade = c.model.bodies[1];
+  ASSERT_EQ(blade.name, "blade");
+  ASSERT_EQ(blade.shape_count, 1u + 12u + 2u);  // SPEC §4: 4 ribbons of one turn, rods at 0, π and 2π
+  const Shape* s = c.model.shapes.data() + blade.first_shape;
+  EXPECT_EQ(s[0].kind, ShapeKind::cylinder_exterior);
+  EXPECT_DOUBLE_EQ(s[0].radius, 0.005);
+  for (int k = 1; k <= 12; ++k) {
+    EXPECT_EQ(s[k].kind, ShapeKind::rod);
+    EXPECT_TRUE(s[k].bounded);
+    EXPECT_DOUBLE_EQ(s[k].radius, 0.003);
+  }
+  for (int k = 13; k <= 14; ++k) {
+    EXPECT_EQ(s[k].kind, ShapeKind::grid);
+    EXPECT_TRUE(s[k].bounded);
+  }
+  EXPECT_LT(s[13].hi.z, 0.13);  // the lower half's ribbons
+  EXPECT_GT(s[14].lo.z, 0.12);
+  EXPECT_GT(c.body_meshes[1].faces.size(), 0u);  // the whole blade's look
+
+  auto with_b = [](const std::string& b) {
+    return "[particles]\ncount = 1\n[[body]]\n  [[body.shape]]\n  type = \"rod\"\n  a = [0, 0, 0]\n  b = " + b +
+           "\n  radius = \"1 mm\"\n";
+  };
+  const Case r = load_case_text(with_b("[0.01, 0, 0]"), "rod.toml", options);
+  EXPECT_EQ(r.model.shapes[0].kind, ShapeKind::rod);
+  try {
+    load_case_text(with_b("[0, 0, 0]"), "rod.toml", options);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rod.toml:7: body[0].shape[0].b"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("must differ from a"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CaseFile, CoarseGrainTurnsTheOriginalBeadsIntoCoarseOnes) {
   const std::string text = R"(
 coarse_grain = 2

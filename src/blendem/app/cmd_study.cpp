@@ -125,7 +125,9 @@ int study_command(const StudyOptions& options) {
   const int parallel = options.parallel > 0 ? options.parallel : plan.parallel;
   const int threads = options.threads > 0 ? options.threads : plan.threads;
   try {
-    check_thread_count(threads, options.threads > 0 ? "--threads " + std::to_string(threads)
+    // A Slurm job's threads are the cores of a node it is given, not of this one.
+    if (!slurm)
+      check_thread_count(threads, options.threads > 0 ? "--threads " + std::to_string(threads)
                                                     : options.study_file + ": threads = " + std::to_string(threads));
   } catch (const InputError& e) {
     std::fprintf(stderr, "blendem: error: %s\n", e.what());

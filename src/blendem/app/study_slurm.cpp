@@ -106,8 +106,17 @@ fs::path jobs_file(const fs::path& out) { return out / "slurm" / "jobs.json"; }
 nlohmann::json read_jobs(const fs::path& out) {
   std::ifstream in(jobs_file(out));
   if (!in) return nlohmann::json::object();
-  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  return j.is_object() ? j : nlohmann::json::object();
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  // Only what we write is kept: job ids as strings (a hand-edited entry of
+  // another type is dropped, not trusted).
+  nlohmann::json clean = nlohmann::json::object();
+  clean["cases"] = nlohmann::json::object();
+  if (!j.is_object()) return clean;
+  if (j.contains("cases") && j["cases"].is_object())
+    for (const auto& [name, id] : j["cases"].items())
+      if (id.is_string()) clean["cases"][name] = id;
+  if (j.contains("report") && j["report"].is_string()) clean["report"] = j["report"];
+  return clean;
 }
 
 void write_jobs(const fs::path& out, const nlohmann::json& j) {

@@ -74,6 +74,7 @@ void read_shape(CaseTable& t, std::vector<Shape>& shapes, Bounds& bounds, Triang
     const Vec3 a = t.vector("a", dim::length, {}), b = t.vector("b", dim::length, {});
     const double r = t.quantity("radius", dim::length, 0, positive());
     if (!(norm(b - a) > 0)) t.fail("b", "must differ from a (a rod has a length)");
+    if (!std::isfinite(norm(b - a)) || !std::isfinite(r)) t.fail("b", "is too far from a (the rod's length overflows)");
     const Shape s = rod(a, b, r);
     shapes.push_back(s);
     append_mesh(looks, cylinder_mesh(a, b, r, 24));
