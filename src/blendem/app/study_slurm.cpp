@@ -163,10 +163,12 @@ std::string case_script(const StudyPlan& plan, const StudyJob& job, int threads,
   s << "#SBATCH --no-requeue\n";
   s << "# Written by `blendem study --scheduler slurm`; submit the study again to resume a stopped case.\n";
   s << "exec " << sh_word(self_exe()) << " run ";
+  // Absolute paths: a job may start in another folder than the submission's.
+  const std::string dir = fs::absolute(job.out).string();
   if (job.action == StudyJob::Action::resume)
-    s << "--resume " << sh_word(job.out.string());
+    s << "--resume " << sh_word(dir);
   else
-    s << sh_word(job.case_file) << " --out " << sh_word(job.out.string()) << " --force";
+    s << sh_word(fs::absolute(job.case_file).string()) << " --out " << sh_word(dir) << " --force";
   s << " --threads " << threads << " --quiet\n";
   return s.str();
 }
