@@ -89,6 +89,14 @@ struct WallTerms {
 
 // Contacts of particle i with every shape of one body at pose `pose`. Adds the
 // body's share of the load into `load`.
+// Two shapes of one body that touch a bead with normals closer than this
+// (cos 25°) meet in a shallow crease, or nearly coincide (two rods fused side
+// by side): one surface, which two contacts would push twice. The deeper
+// contact is kept. At a real corner (a box's 90°, a V of 67° between two
+// rods) the normals differ more and both contacts stand.
+inline constexpr double kShallowCreaseCos = 0.9063077870366499;
+inline constexpr int kMaxBodyTouches = 8;  // shapes of one body a bead touches at once, at most (beyond: all kept)
+
 template <class Load>
 BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, const Shape* shapes,
                                       const SdfGridView* grids, unsigned first_shape, unsigned shape_count, const BodyPose& pose,
@@ -99,25 +107,14 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
   WallSlots& slots = p.wall_pool[p.wall_set[i]];  // the caller gave the bead a set
   const Vec3 r_body = to_body_frame(pose, moving, r);
   const bool holds_springs = !slots.empty();
-  for (unsigned s = first_shape; s < first_shape + shape_count; ++s) {
-    if (beyond_bounds(shapes[s], r_body, R)) {  // φ ≥ R: what sampling would find, unsampled
-      if (holds_springs) release_wall_slot(slots, static_cast<std::int16_t>(s));
-      continue;
-    }
-    const DistanceSample sample = sample_shape(shapes[s], grids, r_body);
-    if (sample.distance >= R) {
-      release_wall_slot(slots, static_cast<std::int16_t>(s));
-      continue;
-    }
-    const double glen = norm(sample.gradient);
-    Vec3 n = (1.0 / glen) * sample.gradient;
-    if (moving) n = pose.rotation * n;
-    const Vec3 contact_point = r - sample.distance * n;
+  // The contact with shape s at signed distance d, normal n (world frame).
+  const auto apply = [&](unsigned s, double d, Vec3 n) {
+    const Vec3 contact_point = r - d * n;
     const Vec3 arm = contact_point - pose.axis_point;
     const Vec3 wall_velocity = moving ? cross(pose.angular_velocity, arm) : Vec3{};
     ContactGeometry g;
     g.normal = n;
-    g.overlap = R - sample.distance;
+    g.overlap = R - d;
     g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -R * n)) - wall_velocity;
     g.damping = nominal_masses ? law.nominal_damping : damping_coefficient(law, 1.0 / p.inv_mass[i]);
     Vec3* slot = wall_spring_for(slots, static_cast<std::int16_t>(s));
@@ -136,6 +133,44 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
     load.force -= f.force;
     load.torque += dot(cross(arm, f.force), pose.axis);
     load.power += dot(f.force, wall_velocity);
+  };
+  // First the shapes the bead touches, with their normals; then each contact
+  // unless a deeper one of the same body shares its surface.
+  unsigned touched[kMaxBodyTouches];
+  double distance[kMaxBodyTouches];
+  Vec3 normal[kMaxBodyTouches];
+  int count = 0;
+  for (unsigned s = first_shape; s < first_shape + shape_count; ++s) {
+    if (beyond_bounds(shapes[s], r_body, R)) {  // φ ≥ R: what sampling would find, unsampled
+      if (holds_springs) release_wall_slot(slots, static_cast<std::int16_t>(s));
+      continue;
+    }
+    const DistanceSample sample = sample_shape(shapes[s], grids, r_body);
+    if (sample.distance >= R) {
+      release_wall_slot(slots, static_cast<std::int16_t>(s));
+      continue;
+    }
+    const double glen = norm(sample.gradient);
+    Vec3 n = (1.0 / glen) * sample.gradient;
+    if (moving) n = pose.rotation * n;
+    if (count == kMaxBodyTouches) {  // more than any body makes: kept without the crease test
+      apply(s, sample.distance, n);
+      continue;
+    }
+    touched[count] = s;
+    distance[count] = sample.distance;
+    normal[count] = n;
+    ++count;
+  }
+  for (int k = 0; k < count; ++k) {
+    bool shadowed = false;
+    for (int m = 0; m < count && !shadowed; ++m)
+      shadowed = m != k && dot(normal[k], normal[m]) > kShallowCreaseCos &&
+                 (distance[m] < distance[k] || (distance[m] == distance[k] && m < k));
+    if (shadowed)
+      release_wall_slot(slots, static_cast<std::int16_t>(touched[k]));
+    else
+      apply(touched[k], distance[k], normal[k]);
   }
 }
 
