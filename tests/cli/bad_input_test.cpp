@@ -110,6 +110,54 @@ TEST_F(BadCase, TimeStepAboveCriterionAllowedWhenTheCaseSaysSo) {
   text.replace(text.find("allow_large_time_step = false"), 29, "allow_large_time_step = true");
   EXPECT_EQ(check(text).code, 0);
 }
+// The reference case with the Hertz–Mindlin law (5 MPa: its Rayleigh criterion
+// admits the reference time step) and `extra` lines in [material].
+std::string hertz_case(const std::string& extra = "", bool keep_damping_mass = false) {
+  std::string text = edited("stiffness = \"1000 N/m\"", "contact_law = \"hertz_mindlin\"\nyoungs_modulus = \"5 MPa\"\n" + extra);
+  const std::string mass = "damping_mass = \"effective\"";
+  if (!keep_damping_mass) text.replace(text.find(mass), mass.size(), "");
+  return text;
+}
+TEST_F(BadCase, HertzMindlinCaseIsValid) { EXPECT_EQ(check(hertz_case("poisson_ratio = 0.3")).code, 0); }
+TEST_F(BadCase, LinearKeyGivenToHertzMindlin) {
+  const Outcome o = check(hertz_case("", true));
+  expect_located(o, "material.damping_mass");
+  EXPECT_NE(o.err.find("\"linear\""), std::string::npos) << o.err;
+}
+TEST_F(BadCase, HertzMindlinKeyGivenToLinear) {
+  expect_located(check(edited("stiffness = \"1000 N/m\"", "youngs_modulus = \"5 MPa\"")), "material.youngs_modulus");
+  expect_located(check(edited("stiffness = \"1000 N/m\"", "wall_poisson_ratio = 0.3")), "material.wall_poisson_ratio");
+}
+TEST_F(BadCase, HertzMindlinWithoutYoungsModulus) {
+  std::string text = hertz_case();
+  text.replace(text.find("youngs_modulus = \"5 MPa\""), 24, "");
+  expect_one_line_error(check(text), "needs youngs_modulus");
+}
+TEST_F(BadCase, PoissonRatioOutsideItsRange) {
+  for (const char* nu : {"0.5", "-1", "0.7", "nan"})
+    expect_located(check(hertz_case(std::string("poisson_ratio = ") + nu)), "material.poisson_ratio");
+  expect_located(check(hertz_case("wall_poisson_ratio = 0.5")), "material.wall_poisson_ratio");
+}
+TEST_F(BadCase, YoungsModulusNotPositiveOrNotAPressure) {
+  for (const char* e : {"\"0 MPa\"", "\"-5 MPa\"", "\"5 N/m\""}) {
+    std::string text = hertz_case();
+    text.replace(text.find("\"5 MPa\""), 7, e);
+    expect_located(check(text), "material.youngs_modulus");
+  }
+  expect_located(check(hertz_case("wall_youngs_modulus = 0")), "material.wall_youngs_modulus");
+}
+TEST_F(BadCase, HertzMindlinTimeStepAboveTheRayleighCriterion) {
+  std::string text = hertz_case();
+  text.replace(text.find("\"5 MPa\""), 7, "\"5 GPa\"");
+  const Outcome o = check(text);
+  expect_located(o, "simulation.time_step");
+  EXPECT_NE(o.err.find("Rayleigh"), std::string::npos) << o.err;
+}
+TEST_F(BadCase, HertzMindlinIsNotCoarseGrained) {
+  std::string text = hertz_case();
+  text.replace(text.find("coarse_grain = 1"), 16, "coarse_grain = 2");
+  expect_located(check(text), "coarse_grain");
+}
 TEST_F(BadCase, ChoiceNotAllowed) { expect_located(check(edited("\"effective\"", "\"heavy\"")), "material.damping_mass"); }
 TEST_F(BadCase, UnknownShapeType) { expect_located(check(edited("\"box_interior\"", "\"box_inside\"")), "body[0].shape[0].type"); }
 TEST_F(BadCase, BoxMaxBelowMin) { expect_located(check(edited("max = [0.02, 0.04, 0.02]", "max = [0.02, -0.04, 0.02]")), "body[0].shape[0].max"); }

@@ -24,7 +24,7 @@ struct Setup {
 };
 
 Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool clamp, unsigned seed,
-                   double spread = 0.006) {
+                   double spread = 0.006, bool hertz = false) {
   Setup s;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -34,8 +34,11 @@ Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool cla
     m.stiffness = 1000 * (1 + t);
     m.restitution = 0.9 - 0.2 * t;
     m.friction = 0.3 + 0.1 * t;
+    m.youngs_modulus = 5e6 * (1 + t);  // S_t near the linear k at these overlaps: some contacts slide
+    m.poisson_ratio = 0.25 + 0.05 * t;
     s.materials.materials.push_back(m);
   }
+  if (hertz) s.materials.contact_model = ContactModel::hertz_mindlin;
   s.materials.damping_mass = mass;
   s.materials.clamp_normal = clamp;
   s.materials.build_pair_laws();
@@ -86,8 +89,8 @@ bool same_bits(Vec3 a, Vec3 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.
 // `uniform`: tell the kernel that every radius is the same when it is (as the
 // step does), which takes its one-radius path.
 void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass mass, bool clamp, bool nominal,
-                                bool uniform = true) {
-  Setup s = random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp);
+                                bool uniform = true, bool hertz = false) {
+  Setup s = random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp, 0.006, hertz);
   const std::size_t n = s.particles.size();
   NeighborList scalar_list, slice_list;
   set_rows(s.offsets, s.neighbors, s.springs, scalar_list);
@@ -102,6 +105,7 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   in.nominal_masses = nominal;
   in.uniform_radius = uniform && types == 1 && !polydisperse ? s.particles.radius[0] : 0;
   in.clamp_normal = clamp;
+  in.hertz_mindlin = hertz;
   in.dt = 1e-5;
   ASSERT_TRUE(load_slice_laws(in));
 
@@ -156,7 +160,8 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   // Each pair from both of its sides, with its own copy of the spring (the
   // partner's the exact negative): each particle's total, summed in another
   // order, must agree to round-off with the half list's own sums and reactions.
-  Setup fresh = random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp);
+  Setup fresh =
+      random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp, 0.006, hertz);
   std::vector<std::uint32_t> both_offsets{0}, both_neighbors;
   std::vector<Vec3> both_springs;
   for (std::size_t i = 0; i < n; ++i) {
@@ -186,6 +191,17 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   }
   EXPECT_GT(scale, 0.01);  // newtons: the contacts are real
   EXPECT_LT(worst, 1e-12 * scale);
+}
+
+// Hertz–Mindlin: the same kernel with the law's coefficients (contact_law.hpp).
+TEST(PairSlice, HertzMindlinOneRadiusBitwiseAsScalar) {
+  expect_slices_match_scalar(1, false, DampingMass::effective, false, false, true, true);
+}
+TEST(PairSlice, HertzMindlinPolydisperseTwoMaterialsClampedBitwiseAsScalar) {
+  expect_slices_match_scalar(2, true, DampingMass::effective, true, false, false, true);
+}
+TEST(PairSlice, HertzMindlinOneMaterialPolydisperseBitwiseAsScalar) {
+  expect_slices_match_scalar(1, true, DampingMass::effective, false, false, false, true);
 }
 
 TEST(PairSlice, OneMaterialNominalMassesBitwiseAsScalar) {

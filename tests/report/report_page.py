@@ -83,4 +83,17 @@ if body:
 console = [l for l in run.stderr.splitlines() if ":CONSOLE" in l]
 check(not console, f"no console messages: {console}")
 
+# A run shorter than the surface field's averaging window (cases/reference.toml,
+# 0.01 s): the report is written and says why the profiles are missing (gnuplot
+# once refused the empty plot and the report failed).
+short = os.path.join(work, "reference_run")
+subprocess.run([exe, "run", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "cases",
+                                         "reference.toml"), "--out", short, "--force", "--quiet", "--threads", "1"],
+               check=True)
+rep = subprocess.run([exe, "report", short], capture_output=True, text=True)
+check(rep.returncode == 0, f"the short run's report: exit {rep.returncode}, {rep.stderr.strip()}")
+if rep.returncode == 0:
+    check("No segment on the two lines" in open(os.path.join(short, "report.html"), encoding="utf-8").read(),
+          "the short run's report says why it has no surface profiles")
+
 check.finish("report page: all checks passed")

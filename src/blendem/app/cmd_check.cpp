@@ -30,6 +30,13 @@ std::string pinch_note(const Clearance& g, double d) {
   return buf;
 }
 
+void print_motion(const Body& body) {
+  if (!body.motion.enabled) return;
+  std::printf("  turns at %.4g rpm about (%.3g, %.3g, %.3g) through (%.4g, %.4g, %.4g) m, ramp %.3g s\n",
+              body.motion.speed * 60 / (2 * kPi), body.motion.axis.x, body.motion.axis.y, body.motion.axis.z,
+              body.motion.axis_point.x, body.motion.axis_point.y, body.motion.axis_point.z, body.motion.ramp_time);
+}
+
 void print_clearances(const std::vector<Clearance>& gaps, double original_d, double coarse_d) {
   if (gaps.empty()) return;
   const bool coarse = coarse_d != original_d;
@@ -48,6 +55,60 @@ void print_clearances(const std::vector<Clearance>& gaps, double original_d, dou
   }
 }
 
+void print_linear_contacts(const Case& c) {
+  const Model& model = c.model;
+  const Material& m = model.materials.materials[0];
+  const double mass = m.mass(), k = m.stiffness;
+  const bool paper = model.materials.damping_mass == DampingMass::particle;
+  const double pp_mass = paper ? mass : 0.5 * mass;
+  const double pp_eta = damping_factor_from_restitution(m.restitution) * std::sqrt(pp_mass * k);
+  const double pp_e = restitution_from_damping(k, 0.5 * mass, pp_eta);
+  std::printf("contact law        linear spring–dashpot, k = %.6g N/m (SPEC §2)\n", k);
+  std::printf("damping mass mode  %s\n", paper ? "particle (the paper's: m in Eq. 14 for every contact)"
+                                               : "effective (m·m/(m+m) for particle pairs)");
+  std::printf("η particle–particle  %.6g N·s/m  (binary rebound e = %.4g)\n", pp_eta, pp_e);
+  std::printf("contact time p–p     %.6g s\n", contact_duration(k, 0.5 * mass, pp_eta));
+  for (std::size_t b = 0; b < model.bodies.size(); ++b) {
+    const Body& body = model.bodies[b];
+    const double eta = model.wall(static_cast<unsigned>(b), 0).damping_factor * std::sqrt(mass * k);
+    std::printf("η particle–wall '%s'  %.6g N·s/m  (e = %.3g, μ = %.3g, contact time %.6g s)\n", body.name.c_str(),
+                eta, body.restitution, body.friction, contact_duration(k, mass, eta));
+    print_motion(body);
+  }
+  std::printf("time step          %.4g s; criterion (π/5)·√(m/k) = %.4g s (Eq. 15), ratio %.2f\n", model.time_step,
+              c.critical_time_step, model.time_step / c.critical_time_step);
+}
+
+// Hertz's elastic impact at speed v: its duration 2.868·(m*²/(R*·E*²·v))^(1/5), s.
+double hertz_duration(double m, double R, double E, double v) { return 2.868 * std::pow(m * m / (R * E * E * v), 0.2); }
+
+void print_hertz_contacts(const Case& c) {
+  const Model& model = c.model;
+  const Material& m = model.materials.materials[0];
+  const ContactLaw& pp = model.materials.pair(0, 0);
+  const double R = 0.5 * m.diameter, mass = m.mass();
+  std::printf("contact law        Hertz–Mindlin, E = %.4g MPa, ν = %.3g (docs/CONTACT_LAWS.md); normal force %s\n",
+              m.youngs_modulus * 1e-6, m.poisson_ratio,
+              model.materials.clamp_normal ? "clamped at 0" : "not clamped (e is met exactly)");
+  std::printf("particle–particle  E* = %.4g MPa, G* = %.4g MPa, R* = %.4g mm, m* = %.6g kg, e = %.3g, μ = %.3g\n",
+              pp.effective_modulus * 1e-6, pp.effective_shear_modulus * 1e-6, 0.5 * R * 1e3, 0.5 * mass,
+              m.restitution, m.friction);
+  std::printf("  contact time     %.4g s at 0.1 m/s, %.4g s at 1 m/s (elastic Hertz impact)\n",
+              hertz_duration(0.5 * mass, 0.5 * R, pp.effective_modulus, 0.1),
+              hertz_duration(0.5 * mass, 0.5 * R, pp.effective_modulus, 1.0));
+  for (std::size_t b = 0; b < model.bodies.size(); ++b) {
+    const Body& body = model.bodies[b];
+    const ContactLaw& w = model.wall(static_cast<unsigned>(b), 0);
+    std::printf("particle–wall '%s'  E* = %.4g MPa, e = %.3g, μ = %.3g, contact time %.4g s at 1 m/s\n",
+                body.name.c_str(), w.effective_modulus * 1e-6, body.restitution, body.friction,
+                hertz_duration(mass, R, w.effective_modulus, 1.0));
+    print_motion(body);
+  }
+  const double tr = rayleigh_time(R, m.density, m.youngs_modulus, m.poisson_ratio);
+  std::printf("time step          %.4g s; Rayleigh time T_R = %.4g s, criterion 0.2·T_R = %.4g s, ratio %.2f\n",
+              model.time_step, tr, c.critical_time_step, model.time_step / c.critical_time_step);
+}
+
 }  // namespace
 
 int check_command(const std::string& case_file) {
@@ -61,10 +122,6 @@ int check_command(const std::string& case_file) {
   const Model& model = c.model;
   const Material& m = model.materials.materials[0];
   const double mass = m.mass(), k = m.stiffness, g = norm(model.gravity);
-  const bool paper = model.materials.damping_mass == DampingMass::particle;
-  const double pp_mass = paper ? mass : 0.5 * mass;
-  const double pp_eta = damping_factor_from_restitution(m.restitution) * std::sqrt(pp_mass * k);
-  const double pp_e = restitution_from_damping(k, 0.5 * mass, pp_eta);
   std::printf("case '%s' (%s) is valid\n\n", c.name.c_str(), case_file.c_str());
   if (c.coarse_grain != 1) {
     const Material& o = c.original_material;
@@ -92,25 +149,20 @@ int check_command(const std::string& case_file) {
               m.density);
   std::printf("particle mass      %.6g kg   (moment of inertia %.4g kg·m²)\n", mass, m.inertia());
   std::printf("total mass         %.6g kg\n", mass * c.particles.count);
-  std::printf("damping mass mode  %s\n", paper ? "particle (the paper's: m in Eq. 14 for every contact)"
-                                               : "effective (m·m/(m+m) for particle pairs)");
-  std::printf("η particle–particle  %.6g N·s/m  (binary rebound e = %.4g)\n", pp_eta, pp_e);
-  std::printf("contact time p–p     %.6g s\n", contact_duration(k, 0.5 * mass, pp_eta));
-  for (std::size_t b = 0; b < model.bodies.size(); ++b) {
-    const Body& body = model.bodies[b];
-    const double eta = model.wall(static_cast<unsigned>(b), 0).damping_factor * std::sqrt(mass * k);
-    std::printf("η particle–wall '%s'  %.6g N·s/m  (e = %.3g, μ = %.3g, contact time %.6g s)%s\n", body.name.c_str(),
-                eta, body.restitution, body.friction, contact_duration(k, mass, eta), body.motion.enabled ? "" : "");
-    if (body.motion.enabled)
-      std::printf("  turns at %.4g rpm about (%.3g, %.3g, %.3g) through (%.4g, %.4g, %.4g) m, ramp %.3g s\n",
-                  body.motion.speed * 60 / (2 * kPi), body.motion.axis.x, body.motion.axis.y, body.motion.axis.z,
-                  body.motion.axis_point.x, body.motion.axis_point.y, body.motion.axis_point.z, body.motion.ramp_time);
-  }
-  std::printf("time step          %.4g s; criterion (π/5)·√(m/k) = %.4g s (Eq. 15), ratio %.2f\n", model.time_step,
-              c.critical_time_step, model.time_step / c.critical_time_step);
+  const bool hertz = model.materials.contact_model == ContactModel::hertz_mindlin;
+  if (hertz)
+    print_hertz_contacts(c);
+  else
+    print_linear_contacts(c);
   std::printf("steps              %.0f for %.4g s\n", std::round(c.duration / model.time_step), c.duration);
-  std::printf("resting bead       overlap m·g/k = %.4g µm (%.3g%% of d)\n", mass * g / k * 1e6,
-              100 * mass * g / k / m.diameter);
+  // The overlap under a load F on a wall: F/k, or Hertz's (3F/(4E*·√R))^(2/3).
+  const auto overlap_under = [&](double force) {
+    if (!hertz) return force / k;
+    const ContactLaw& wall = model.bodies.empty() ? model.materials.pair(0, 0) : model.wall(0, 0);
+    return std::pow(3 * force / (4 * wall.effective_modulus * std::sqrt(0.5 * m.diameter)), 2.0 / 3.0);
+  };
+  std::printf("resting bead       overlap %s = %.4g µm (%.3g%% of d)\n", hertz ? "(3mg/(4E*·√R))^⅔" : "m·g/k",
+              overlap_under(mass * g) * 1e6, 100 * overlap_under(mass * g) / m.diameter);
   // Bed height from the floor area of the container (else the domain) at a
   // random-packing fraction.
   Vec3 extent = model.domain_max - model.domain_min;
@@ -122,8 +174,8 @@ int check_command(const std::string& case_file) {
   std::printf(
       "bed under its weight ≈ %.3g mm high (packing 0.6 over %.4g × %.4g mm); bottom overlap ≈ %.3g µm "
       "(%.3g%% of d)\n",
-      height * 1e3, extent.x * 1e3, extent.z * 1e3, layers * mass * g / k * 1e6,
-      100 * layers * mass * g / k / m.diameter);
+      height * 1e3, extent.x * 1e3, extent.z * 1e3, overlap_under(layers * mass * g) * 1e6,
+      100 * overlap_under(layers * mass * g) / m.diameter);
   std::printf("neighbor skin      %.4g mm, re-sort every %u rebuilds\n", model.neighbor.skin * 1e3,
               model.neighbor.resort_every);
   if (c.coarse_grain == 1) print_clearances(c.mixer_clearances, m.diameter, m.diameter);

@@ -1,31 +1,117 @@
 #pragma once
-// The linear spring–dashpot contact with a Coulomb slider (SPEC §2, Eq. 3–4),
-// written once and used for particle–particle and particle–wall contacts alike:
-// a caller supplies only the contact geometry (normal, overlap, relative
-// velocity of the contact point) and the damping coefficient of the pair.
+// The contact laws, written once and used by every kernel: the scalar and the
+// SIMD pair kernels and the wall kernel (integrate/contact_kernels.hpp,
+// integrate/pair_slice.cpp). A law is two small pieces:
+//  - its coefficients at this overlap (normal and tangential stiffness and
+//    damping): `linear_coefficients` (SPEC §2, Eq. 3–4: constant k and η) or
+//    `hertz_mindlin_coefficients` (Hertz normal, Mindlin tangential, damping
+//    from restitution as LIGGGHTS and EDEM write it, docs/CONTACT_LAWS.md);
+//  - `contact_force`, the spring–dashpot with its tangential spring turned into
+//    the tangent plane and a Coulomb slider, the same for both laws.
+// Both take plain numbers and use selects, not branches, so that a SIMD loop
+// inlines them lane by lane with the same rounding as the scalar call.
+#include <cmath>
+#include <cstdint>
+
 #include "blendem/core/host_device.hpp"
 #include "blendem/core/vec3.hpp"
 
 namespace blendem {
 
+enum class ContactModel : std::uint8_t { linear, hertz_mindlin };
+
 struct ContactLaw {
-  double stiffness = 0;       // N/m, normal and tangential spring
-  double damping_factor = 0;  // dimensionless β: η = β·√(m_eff·k), from restitution
+  double stiffness = 0;       // N/m, normal and tangential spring (linear)
+  // Dimensionless β from restitution. Linear: η = β·√(m_eff·k). Hertz–Mindlin:
+  // γ = β·√(S·m*) for S = S_n and S_t (β = 2·√(5/6)·(−ln e)/√(ln²e + π²)).
+  double damping_factor = 0;
   double friction = 0;        // Coulomb coefficient μ
   bool clamp_normal = true;   // never let the dashpot make the normal force attractive
-  double nominal_damping = 0;  // N·s/m: η for partners of their materials' nominal masses
+  double nominal_damping = 0;  // N·s/m: η for partners of their materials' nominal masses (linear)
+  ContactModel model = ContactModel::linear;
+  double effective_modulus = 0;        // Pa, E* = 1/((1−ν₁²)/E₁ + (1−ν₂²)/E₂) (Hertz–Mindlin)
+  double effective_shear_modulus = 0;  // Pa, G* = 1/(2(2−ν₁)(1+ν₁)/E₁ + 2(2−ν₂)(1+ν₂)/E₂)
 };
 
-// η = β·√(m_eff·k), N·s/m.
+// η = β·√(m_eff·k), N·s/m (linear).
 BLENDEM_HD inline double damping_coefficient(const ContactLaw& law, double effective_mass) {
   return law.damping_factor * std::sqrt(effective_mass * law.stiffness);
+}
+
+// A contact's springs and dashpots at its present overlap.
+struct ContactCoefficients {
+  double kn, gn;  // N/m and N·s/m, normal: F_n = kn·δ − gn·v_n
+  double kt, gt;  // N/m and N·s/m, tangential: F_t = −kt·s − gt·v_t
+};
+
+BLENDEM_HD BLENDEM_FORCE_INLINE inline ContactCoefficients linear_coefficients(double stiffness, double damping) {
+  return {stiffness, damping, stiffness, damping};
+}
+
+// Hertz normal and Mindlin tangential stiffness at overlap δ, with the
+// effective radius R* and mass m* of the pair (a wall: the bead's own):
+// S_n = 2E*·√(R*δ), S_t = 8G*·√(R*δ), k_n = ⅔·S_n (so F_n = 4/3·E*·√R*·δ^{3/2}),
+// k_t = S_t, γ = β·√(S·m*).
+BLENDEM_HD BLENDEM_FORCE_INLINE inline ContactCoefficients hertz_mindlin_coefficients(
+    double effective_modulus, double effective_shear_modulus, double damping_factor, double effective_radius,
+    double effective_mass, double overlap) {
+  const double contact_radius = std::sqrt(effective_radius * overlap);
+  const double sn = 2.0 * effective_modulus * contact_radius;
+  const double st = 8.0 * effective_shear_modulus * contact_radius;
+  return {(2.0 / 3.0) * sn, damping_factor * std::sqrt(sn * effective_mass), st,
+          damping_factor * std::sqrt(st * effective_mass)};
+}
+
+// The contact's force from its coefficients: overlap δ, unit normal n (from
+// the partner towards the particle), relative velocity g of the contact point.
+// Advances the tangential spring s (m, in: last step's; out: this step's) and
+// returns the signed normal magnitude fn and the tangential force ft. The
+// normal force is floored at `fn_floor` (0 with the clamp, −∞ without).
+BLENDEM_HD BLENDEM_FORCE_INLINE inline void contact_force(const ContactCoefficients& c, double friction,
+                                                          double fn_floor, double overlap, double nx, double ny,
+                                                          double nz, double gx, double gy, double gz, double dt,
+                                                          double& sx, double& sy, double& sz, double& fn,
+                                                          double& ftx, double& fty, double& ftz) {
+  const double vn = gx * nx + gy * ny + gz * nz;
+  const double vtx = gx - vn * nx, vty = gy - vn * ny, vtz = gz - vn * nz;
+  fn = c.kn * overlap - c.gn * vn;
+  fn = fn < fn_floor ? fn_floor : fn;
+
+  // Turn the spring into the current tangent plane, keeping its length, so that
+  // a contact that rolls round the particle does not lose or gain stored energy.
+  const double t0x = sx, t0y = sy, t0z = sz;
+  const double old_length2 = t0x * t0x + t0y * t0y + t0z * t0z;
+  const double tn = t0x * nx + t0y * ny + t0z * nz;
+  sx = t0x - tn * nx, sy = t0y - tn * ny, sz = t0z - tn * nz;
+  const double new_length2 = sx * sx + sy * sy + sz * sz;
+  const double root = std::sqrt(old_length2 / new_length2);
+  const double rescale = ((old_length2 > 0) & (new_length2 > 0)) ? root : 1.0;
+  sx = rescale * sx, sy = rescale * sy, sz = rescale * sz;
+  sx += dt * vtx, sy += dt * vty, sz += dt * vtz;
+
+  const double mk = -c.kt;
+  ftx = mk * sx - c.gt * vtx, fty = mk * sy - c.gt * vty, ftz = mk * sz - c.gt * vtz;
+  const double ft_limit = friction * std::fabs(fn);
+  const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+  // Sliding: keep the direction, cap the length, and reset the spring so that
+  // it agrees with the capped force (the slider of Eq. 4).
+  const bool sliding = ft2 > ft_limit * ft_limit;
+  const double cap = ft_limit / std::sqrt(ft2);
+  const double cx = cap * ftx, cy = cap * fty, cz = cap * ftz;
+  const double back = -1.0 / c.kt;
+  ftx = sliding ? cx : ftx, fty = sliding ? cy : fty, ftz = sliding ? cz : ftz;
+  sx = sliding ? back * (cx + c.gt * vtx) : sx;
+  sy = sliding ? back * (cy + c.gt * vty) : sy;
+  sz = sliding ? back * (cz + c.gt * vtz) : sz;
 }
 
 struct ContactGeometry {
   Vec3 normal;             // unit, from the partner towards the particle
   double overlap = 0;      // m, > 0
   Vec3 relative_velocity;  // m/s, particle's contact point minus partner's
-  double damping = 0;      // N·s/m, η of this contact (damping_coefficient)
+  double damping = 0;      // N·s/m, η of this contact (linear: damping_coefficient)
+  double effective_radius = 0;  // m, R* = R₁R₂/(R₁+R₂); a wall: the bead's R (Hertz–Mindlin)
+  double effective_mass = 0;    // kg, m* = m₁m₂/(m₁+m₂); a wall: the bead's m (Hertz–Mindlin)
 };
 
 struct ContactForce {
@@ -34,38 +120,23 @@ struct ContactForce {
   double normal_magnitude = 0;  // N, signed (negative only without the clamp)
 };
 
+BLENDEM_HD BLENDEM_FORCE_INLINE inline ContactCoefficients coefficients_of(const ContactLaw& law,
+                                                                          const ContactGeometry& g) {
+  return law.model == ContactModel::hertz_mindlin
+             ? hertz_mindlin_coefficients(law.effective_modulus, law.effective_shear_modulus, law.damping_factor,
+                                          g.effective_radius, g.effective_mass, g.overlap)
+             : linear_coefficients(law.stiffness, g.damping);
+}
+
 // Evaluates the contact and advances its tangential spring `tangential_disp`
 // (m, kept in the tangent plane) by one step of `dt` seconds.
 BLENDEM_HD inline ContactForce evaluate_contact(const ContactLaw& law, const ContactGeometry& g, double dt,
                                                 Vec3& tangential_disp) {
-  const Vec3 n = g.normal;
-  const double damping = g.damping;
-  const double vn = dot(g.relative_velocity, n);
-  const Vec3 vt = g.relative_velocity - vn * n;
-
-  double fn = law.stiffness * g.overlap - damping * vn;
-  if (law.clamp_normal && fn < 0) fn = 0;
-
-  // Turn the spring into the current tangent plane, keeping its length, so that
-  // a contact that rolls round the particle does not lose or gain stored energy.
-  const double old_length2 = norm2(tangential_disp);
-  Vec3 spring = tangential_disp - dot(tangential_disp, n) * n;
-  if (old_length2 > 0) {
-    const double new_length2 = norm2(spring);
-    if (new_length2 > 0) spring = std::sqrt(old_length2 / new_length2) * spring;
-  }
-  spring += dt * vt;
-
-  Vec3 ft = -law.stiffness * spring - damping * vt;
-  const double ft_limit = law.friction * std::fabs(fn);
-  const double ft2 = norm2(ft);
-  if (ft2 > ft_limit * ft_limit) {
-    // Sliding: keep the direction, cap the length, and reset the spring so that
-    // it agrees with the capped force (the slider of Eq. 4).
-    ft = (ft_limit / std::sqrt(ft2)) * ft;
-    spring = (-1.0 / law.stiffness) * (ft + damping * vt);
-  }
-  tangential_disp = spring;
+  const Vec3 n = g.normal, v = g.relative_velocity;
+  double fn, ftx, fty, ftz;
+  contact_force(coefficients_of(law, g), law.friction, law.clamp_normal ? 0.0 : -INFINITY, g.overlap, n.x, n.y, n.z,
+                v.x, v.y, v.z, dt, tangential_disp.x, tangential_disp.y, tangential_disp.z, fn, ftx, fty, ftz);
+  const Vec3 ft{ftx, fty, ftz};
   return {fn * n + ft, ft, fn};
 }
 

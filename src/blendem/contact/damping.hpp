@@ -34,4 +34,15 @@ inline double restitution_from_damping(double stiffness, double effective_mass, 
 // The time-step criterion of Tsuji et al. (Eq. 15): Δt ≤ (π/5)·√(m/k), s.
 inline double critical_time_step(double mass, double stiffness) { return kPi / 5.0 * std::sqrt(mass / stiffness); }
 
+// The Rayleigh time of a sphere of radius R, density ρ, Young's modulus E and
+// Poisson's ratio ν: T_R = π·R·√(ρ/G)/(0.1631·ν + 0.8766), G = E/(2(1+ν)), s.
+inline double rayleigh_time(double radius, double density, double youngs_modulus, double poisson_ratio) {
+  const double shear_modulus = youngs_modulus / (2 * (1 + poisson_ratio));
+  return kPi * radius * std::sqrt(density / shear_modulus) / (0.1631 * poisson_ratio + 0.8766);
+}
+
+// Hertz–Mindlin's time-step criterion: this fraction of the Rayleigh time
+// (the 20% that EDEM and the LIGGGHTS documentation give as the safe end).
+inline constexpr double kRayleighFraction = 0.2;
+
 }  // namespace blendem

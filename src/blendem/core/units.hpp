@@ -27,6 +27,7 @@ inline constexpr Dimension angular_velocity{0, 0, -1, 1};
 inline constexpr Dimension density{1, -3, 0, 0};
 inline constexpr Dimension stiffness{1, 0, -2, 0};  // N/m
 inline constexpr Dimension force{1, 1, -2, 0};
+inline constexpr Dimension pressure{1, -1, -2, 0};  // Pa
 }  // namespace dim
 
 std::string to_string(Dimension d);

@@ -63,7 +63,10 @@ BLENDEM_HD inline PairContact pair_contact_of(std::uint32_t i, std::uint32_t j, 
   g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -Ri * n)) -
                         (p.velocity[j] + cross(p.angular_velocity[j], Rj * n));
   const ContactLaw& law = pair_law[p.type[i] * type_count + p.type[j]];
-  if (nominal_masses)
+  if (law.model == ContactModel::hertz_mindlin) {
+    g.effective_radius = Ri * Rj / reach;
+    g.effective_mass = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+  } else if (nominal_masses)
     g.damping = law.nominal_damping;
   else
     g.damping = damping_coefficient(law, particle_damping_mass ? 0.5 * (1.0 / p.inv_mass[i] + 1.0 / p.inv_mass[j])
@@ -117,6 +120,7 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
     g.overlap = R - d;
     g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -R * n)) - wall_velocity;
     g.damping = nominal_masses ? law.nominal_damping : damping_coefficient(law, 1.0 / p.inv_mass[i]);
+    if (law.model == ContactModel::hertz_mindlin) g.effective_radius = R, g.effective_mass = 1.0 / p.inv_mass[i];
     Vec3* slot = wall_spring_for(slots, static_cast<std::int16_t>(s));
     Vec3 scratch;
     Vec3& spring = slot ? *slot : scratch;

@@ -13,7 +13,8 @@ void Model::build_contact_laws() {
   wall_law.clear();
   for (const Body& body : bodies)
     for (const Material& m : materials.materials)
-      wall_law.push_back(wall_contact_law(m, body.restitution, body.friction, materials.clamp_normal));
+      wall_law.push_back(
+          wall_contact_law(m, body.restitution, body.friction, materials.clamp_normal, materials.contact_model));
 }
 
 double body_distance_at_rest(const Model& model, unsigned body, Vec3 r_world) {

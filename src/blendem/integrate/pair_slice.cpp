@@ -24,6 +24,8 @@ bool load_slice_laws(PairSliceIn& in) {
     in.damping_factor[l] = in.laws[l].damping_factor;
     in.friction[l] = in.laws[l].friction;
     in.nominal_damping[l] = in.laws[l].nominal_damping;
+    in.effective_modulus[l] = in.laws[l].effective_modulus;
+    in.effective_shear_modulus[l] = in.laws[l].effective_shear_modulus;
   }
   return true;
 }
@@ -49,7 +51,7 @@ inline double masked(double v, std::uint64_t mask) {
 // gathers do not exist); with nominal masses η is the law's. With one radius
 // for all (kUniform) the partner's is not read, and the deepest contact is
 // taken by its overlap and divided once a row (below).
-template <bool kOneType, bool kNominal, bool kParticleMass, bool kUniform = false>
+template <bool kOneType, bool kNominal, bool kParticleMass, bool kUniform = false, bool kHertz = false>
 __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, std::uint32_t slice,
                                                          SliceSums& out) {
   constexpr std::uint32_t L = kSliceRows;
@@ -64,6 +66,8 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
   const double* __restrict law_beta = in.damping_factor;
   const double* __restrict law_mu = in.friction;
   const double* __restrict law_eta = in.nominal_damping;
+  const double* __restrict law_E = in.effective_modulus;
+  const double* __restrict law_G = in.effective_shear_modulus;
   const unsigned types = in.type_count;
   const double dt = in.dt;
   // The clamp as a floor (−∞: none), a select the lanes can take.
@@ -162,44 +166,22 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       const double gx = uix - ujx, gy = uiy - ujy, gz = uiz - ujz;
 
       const std::int32_t law = kOneType ? 0 : static_cast<std::int32_t>(type[i] * types + type[j]);
-      const double k_n = law_k[law];
-      double damping;
-      if constexpr (kNominal) {
-        damping = law_eta[law];
+      ContactCoefficients coefficients;
+      if constexpr (kHertz) {
+        coefficients = hertz_mindlin_coefficients(law_E[law], law_G[law], law_beta[law], Ri * Rj / reach,
+                                                  1.0 / (mi_[l] + inv_mass[j]), overlap);
+      } else if constexpr (kNominal) {
+        coefficients = linear_coefficients(law_k[law], law_eta[law]);
       } else {
+        const double k_n = law_k[law];
         const double m_eff =
             kParticleMass ? 0.5 * (1.0 / mi_[l] + 1.0 / inv_mass[j]) : 1.0 / (mi_[l] + inv_mass[j]);
-        damping = law_beta[law] * std::sqrt(m_eff * k_n);
+        coefficients = linear_coefficients(k_n, law_beta[law] * std::sqrt(m_eff * k_n));
       }
-
-      // evaluate_contact, with its branches as selects.
-      const double vn = gx * nx + gy * ny + gz * nz;
-      const double vtx = gx - vn * nx, vty = gy - vn * ny, vtz = gz - vn * nz;
-      double fn = k_n * overlap - damping * vn;
-      fn = fn < fn_floor ? fn_floor : fn;
-
-      const double t0x = spring[l], t0y = spring[L + l], t0z = spring[2 * L + l];
-      const double old_length2 = t0x * t0x + t0y * t0y + t0z * t0z;
-      const double tn = t0x * nx + t0y * ny + t0z * nz;
-      double sx = t0x - tn * nx, sy = t0y - tn * ny, sz = t0z - tn * nz;
-      const double new_length2 = sx * sx + sy * sy + sz * sz;
-      const double root = std::sqrt(old_length2 / new_length2);
-      const double rescale = ((old_length2 > 0) & (new_length2 > 0)) ? root : 1.0;
-      sx = rescale * sx, sy = rescale * sy, sz = rescale * sz;
-      sx += dt * vtx, sy += dt * vty, sz += dt * vtz;
-
-      const double mk = -k_n;
-      double ftx = mk * sx - damping * vtx, fty = mk * sy - damping * vty, ftz = mk * sz - damping * vtz;
-      const double ft_limit = law_mu[law] * std::fabs(fn);
-      const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-      const bool sliding = ft2 > ft_limit * ft_limit;
-      const double cap = ft_limit / std::sqrt(ft2);
-      const double cx = cap * ftx, cy = cap * fty, cz = cap * ftz;
-      const double back = -1.0 / k_n;
-      ftx = sliding ? cx : ftx, fty = sliding ? cy : fty, ftz = sliding ? cz : ftz;
-      sx = sliding ? back * (cx + damping * vtx) : sx;
-      sy = sliding ? back * (cy + damping * vty) : sy;
-      sz = sliding ? back * (cz + damping * vtz) : sz;
+      double sx = spring[l], sy = spring[L + l], sz = spring[2 * L + l];
+      double fn, ftx, fty, ftz;
+      contact_force(coefficients, law_mu[law], fn_floor, overlap, nx, ny, nz, gx, gy, gz, dt, sx, sy, sz, fn, ftx,
+                    fty, ftz);
 
       // A pair apart keeps a zero spring and adds +0, which changes no sum
       // that starts at +0. Masks rather than selects: GCC turns this many
@@ -298,6 +280,11 @@ void evaluate_pair_slice_scalar(const PairSliceIn& in, std::uint32_t slice, Slic
 BLENDEM_SIMD_CLONES
 void evaluate_pair_slice(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) {
   const bool one = in.type_count == 1, nominal = in.nominal_masses, mean = in.particle_damping_mass;
+  if (in.hertz_mindlin) {  // m* from the beads' masses: no nominal η, no paper's mass
+    if (one && in.uniform_radius > 0) return evaluate_rows<true, false, false, true, true>(in, slice, out);
+    if (one) return evaluate_rows<true, false, false, false, true>(in, slice, out);
+    return evaluate_rows<false, false, false, false, true>(in, slice, out);
+  }
   if (one && nominal && in.uniform_radius > 0) return evaluate_rows<true, true, false, true>(in, slice, out);
   if (one && nominal) return evaluate_rows<true, true, false>(in, slice, out);
   if (one && mean) return evaluate_rows<true, false, true>(in, slice, out);

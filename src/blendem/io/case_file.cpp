@@ -24,20 +24,44 @@ namespace {
 constexpr Range kRestitution{0, 1, true, false};  // e in (0, 1]
 constexpr double kInf = 1e300;
 
+constexpr Range kPoisson{-1, 0.5, true, true};  // ν in (−1, 0.5)
+
+// A key of one contact law given with another: refused, naming both.
+void refuse_other_law(CaseTable& t, const std::vector<std::string>& keys, const std::string& law,
+                      const std::string& belongs) {
+  for (const std::string& key : keys)
+    if (t.has(key))
+      t.fail(key, "is a key of contact_law = \"" + belongs + "\", not of \"" + law + "\"");
+}
+
 Material read_material(CaseTable& t, MaterialTable& table) {
   Material m;
   m.name = t.text("name", "glass");
   m.diameter = t.quantity("diameter", dim::length, m.diameter, positive());
   m.density = t.quantity("density", dim::density, m.density, positive());
-  m.stiffness = t.quantity("stiffness", dim::stiffness, m.stiffness, positive());
+  const std::string law = t.choice("contact_law", "linear", {"linear", "hertz_mindlin"});
+  if (law == "hertz_mindlin") {
+    refuse_other_law(t, {"stiffness", "damping_mass"}, law, "linear");
+    table.contact_model = ContactModel::hertz_mindlin;
+    if (!t.has("youngs_modulus")) t.fail("", "contact_law = \"hertz_mindlin\" needs youngs_modulus (Pa)");
+    m.youngs_modulus = t.quantity("youngs_modulus", dim::pressure, 0, positive());
+    m.poisson_ratio = t.number("poisson_ratio", m.poisson_ratio, kPoisson);
+    m.wall_youngs_modulus = t.quantity("wall_youngs_modulus", dim::pressure, m.youngs_modulus, positive());
+    m.wall_poisson_ratio = t.number("wall_poisson_ratio", m.poisson_ratio, kPoisson);
+  } else {
+    refuse_other_law(t, {"youngs_modulus", "poisson_ratio", "wall_youngs_modulus", "wall_poisson_ratio"}, law,
+                     "hertz_mindlin");
+    m.stiffness = t.quantity("stiffness", dim::stiffness, m.stiffness, positive());
+    table.damping_mass = t.choice("damping_mass", "effective", {"effective", "particle"}) == "particle"
+                             ? DampingMass::particle
+                             : DampingMass::effective;
+  }
   m.restitution = t.number("restitution", m.restitution, kRestitution);
   m.friction = t.number("friction", m.friction, non_negative());
   m.wall_restitution = t.number("wall_restitution", m.wall_restitution, kRestitution);
   m.wall_friction = t.number("wall_friction", m.wall_friction, non_negative());
-  table.damping_mass = t.choice("damping_mass", "effective", {"effective", "particle"}) == "particle"
-                           ? DampingMass::particle
-                           : DampingMass::effective;
-  table.clamp_normal = t.boolean("normal_force_clamp", true);
+  // Hertz–Mindlin meets e only unclamped (docs/CONTACT_LAWS.md), as LIGGGHTS runs it by default.
+  table.clamp_normal = t.boolean("normal_force_clamp", law == "linear");
   t.finish();
   return m;
 }
@@ -159,6 +183,9 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   // spacing, jitter, neighbor skin) scale with them.
   const double l = root.number("coarse_grain", 1, {1, 20, false, false});
   c.coarse_grain = l;
+  if (l != 1 && model.materials.contact_model != ContactModel::linear)
+    root.fail("coarse_grain", "the coarse-grain model is the linear law's (docs/COARSE_GRAIN.md); with "
+                              "contact_law = \"hertz_mindlin\" give coarse_grain = 1");
   c.original_material = material;
   material = coarse_material(material, l);
   model.materials.materials = {material};
@@ -174,12 +201,16 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
     model.gravity = sim->vector("gravity", dim::acceleration, model.gravity);
   }
   model.time_step = dt;
-  c.critical_time_step = critical_time_step(material.mass(), material.stiffness);
+  const bool hertz = model.materials.contact_model == ContactModel::hertz_mindlin;
+  c.critical_time_step = hertz ? kRayleighFraction * rayleigh_time(0.5 * d, material.density, material.youngs_modulus,
+                                                                   material.poisson_ratio)
+                               : critical_time_step(material.mass(), material.stiffness);
   if (dt > c.critical_time_step && !allow_large_dt) {
     std::ostringstream out;
     out.precision(3);
-    out << "time step " << dt << " s exceeds the criterion (π/5)·√(m/k) = " << c.critical_time_step
-        << " s (Eq. 15); set simulation.allow_large_time_step = true to run it anyway";
+    out << "time step " << dt << " s exceeds the criterion "
+        << (hertz ? "0.2·T_R (the Rayleigh time of the beads) = " : "(π/5)·√(m/k) = ") << c.critical_time_step
+        << (hertz ? " s" : " s (Eq. 15)") << "; set simulation.allow_large_time_step = true to run it anyway";
     if (sim) sim->fail("time_step", out.str());
     root.fail("simulation", out.str() + " (the default time step is 1e-5 s)");
   }

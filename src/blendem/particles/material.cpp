@@ -1,5 +1,7 @@
 #include "blendem/particles/material.hpp"
 
+#include <stdexcept>
+
 #include "blendem/contact/damping.hpp"
 #include "blendem/core/constants.hpp"
 
@@ -7,6 +9,34 @@ namespace blendem {
 
 double Material::mass() const { return density * kPi * diameter * diameter * diameter / 6.0; }
 double Material::inertia() const { return 0.4 * mass() * 0.25 * diameter * diameter; }
+
+double effective_youngs_modulus(double e1, double nu1, double e2, double nu2) {
+  return 1.0 / ((1 - nu1 * nu1) / e1 + (1 - nu2 * nu2) / e2);
+}
+
+double effective_shear_modulus(double e1, double nu1, double e2, double nu2) {
+  return 1.0 / (2 * (2 - nu1) * (1 + nu1) / e1 + 2 * (2 - nu2) * (1 + nu2) / e2);
+}
+
+// The linear law's β is 2·(−ln e)/√(ln²e + π²); Tsuji's √(5/6) makes the
+// Hertz spring's rebound velocity-independent and, without the clamp, exactly e.
+double hertz_damping_factor(double restitution) {
+  return std::sqrt(5.0 / 6.0) * damping_factor_from_restitution(restitution);
+}
+
+namespace {
+
+void set_hertz(ContactLaw& law, double e1, double nu1, double e2, double nu2, double restitution) {
+  if (!(e1 > 0) || !(e2 > 0))
+    throw std::invalid_argument("Hertz–Mindlin needs a positive Young's modulus for every material");
+  law.model = ContactModel::hertz_mindlin;
+  law.effective_modulus = effective_youngs_modulus(e1, nu1, e2, nu2);
+  law.effective_shear_modulus = effective_shear_modulus(e1, nu1, e2, nu2);
+  law.damping_factor = hertz_damping_factor(restitution);
+  law.stiffness = 0, law.nominal_damping = 0;
+}
+
+}  // namespace
 
 void MaterialTable::build_pair_laws() {
   const std::size_t n = materials.size();
@@ -16,10 +46,15 @@ void MaterialTable::build_pair_laws() {
       const Material& ma = materials[a];
       const Material& mb = materials[b];
       ContactLaw& law = pair_law[a * n + b];
-      law.stiffness = 0.5 * (ma.stiffness + mb.stiffness);
-      law.damping_factor = damping_factor_from_restitution(0.5 * (ma.restitution + mb.restitution));
+      const double restitution = 0.5 * (ma.restitution + mb.restitution);
       law.friction = 0.5 * (ma.friction + mb.friction);
       law.clamp_normal = clamp_normal;
+      if (contact_model == ContactModel::hertz_mindlin) {
+        set_hertz(law, ma.youngs_modulus, ma.poisson_ratio, mb.youngs_modulus, mb.poisson_ratio, restitution);
+        continue;
+      }
+      law.stiffness = 0.5 * (ma.stiffness + mb.stiffness);
+      law.damping_factor = damping_factor_from_restitution(restitution);
       const double effective_mass = damping_mass == DampingMass::particle
                                         ? 0.5 * (ma.mass() + mb.mass())
                                         : 1.0 / (1.0 / ma.mass() + 1.0 / mb.mass());
@@ -27,8 +62,16 @@ void MaterialTable::build_pair_laws() {
     }
 }
 
-ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal) {
+ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal,
+                            ContactModel model) {
   ContactLaw law{material.stiffness, damping_factor_from_restitution(restitution), friction, clamp_normal, 0};
+  if (model == ContactModel::hertz_mindlin) {
+    const bool own = material.wall_youngs_modulus == 0;
+    set_hertz(law, material.youngs_modulus, material.poisson_ratio,
+              own ? material.youngs_modulus : material.wall_youngs_modulus,
+              own ? material.poisson_ratio : material.wall_poisson_ratio, restitution);
+    return law;
+  }
   law.nominal_damping = damping_coefficient(law, material.mass());
   return law;
 }

@@ -23,6 +23,12 @@ struct Material {
   double friction = 0.3;        // particle–particle
   double wall_restitution = 0.9;
   double wall_friction = 0.3;
+  // Hertz–Mindlin (MaterialTable::contact_model): the elastic constants of the
+  // beads and of the walls they meet (0: the walls are of the beads' material).
+  double youngs_modulus = 0;   // Pa, E
+  double poisson_ratio = 0.25;  // ν, in (−1, 0.5)
+  double wall_youngs_modulus = 0;
+  double wall_poisson_ratio = 0.25;
 
   double mass() const;     // kg
   double inertia() const;  // kg·m², solid sphere
@@ -33,6 +39,7 @@ struct MaterialTable {
   std::vector<Material> materials;
   DampingMass damping_mass = DampingMass::effective;
   bool clamp_normal = true;
+  ContactModel contact_model = ContactModel::linear;  // every pair's and every wall's
   std::vector<ContactLaw> pair_law;  // [type_a * count + type_b]
 
   std::size_t count() const { return materials.size(); }
@@ -42,6 +49,13 @@ struct MaterialTable {
 };
 
 // The law between a particle of `material` and a wall with the given values.
-ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal);
+ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal,
+                            ContactModel model = ContactModel::linear);
+
+// Hertz–Mindlin's effective moduli of two materials (E, ν each), Pa.
+double effective_youngs_modulus(double e1, double nu1, double e2, double nu2);
+double effective_shear_modulus(double e1, double nu1, double e2, double nu2);
+// β of Hertz–Mindlin's damping, γ = β·√(S·m*): 2·√(5/6)·(−ln e)/√(ln²e + π²).
+double hertz_damping_factor(double restitution);
 
 }  // namespace blendem

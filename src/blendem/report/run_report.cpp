@@ -65,7 +65,10 @@ struct Report {
         {"particles", format_number(static_cast<double>(run.summary.value("particles", 0)), 7)},
         {"diameter (mm)", format_number(m.diameter * 1e3)},
         {"density (kg/m³)", format_number(m.density)},
-        {"stiffness (N/m)", format_number(m.stiffness)},
+        model.materials.contact_model == ContactModel::hertz_mindlin
+            ? std::vector<std::string>{"Hertz–Mindlin: E (MPa), ν",
+                                       format_number(m.youngs_modulus * 1e-6) + ", " + format_number(m.poisson_ratio)}
+            : std::vector<std::string>{"stiffness (N/m)", format_number(m.stiffness)},
         {"restitution, friction", format_number(m.restitution) + ", " + format_number(m.friction)},
         {"time step (s)", format_number(model.time_step)},
         {"duration (s)", format_number(c.duration)},
@@ -221,6 +224,15 @@ struct Report {
     std::vector<double> x_mm, z_mm;
     for (double v : p.x) x_mm.push_back(v * 1e3);
     for (double v : p.z) z_mm.push_back(v * 1e3);
+    const auto finite = [](const std::vector<double>& v) {
+      return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+    };
+    if (!finite(p.along_x) && !finite(p.along_z)) {  // gnuplot refuses a plot with no point at all
+      page.paragraph("No segment on the two lines of the paper's Fig. 4 held a bead of the top layer in the samples "
+                     "averaged (" + std::to_string(s.samples) + "): the run is shorter than the averaging window, or "
+                     "the bed lies below those lines.");
+      return;
+    }
     write_plot_data((fig / "profile_x.dat").string(), {x_mm, p.along_x}, "x_mm speed_m_s");
     write_plot_data((fig / "profile_z.dat").string(), {z_mm, p.along_z}, "z_mm speed_m_s");
     char window[128];
