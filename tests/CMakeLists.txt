@@ -67,6 +67,19 @@ add_test(NAME regression_fixed_case
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/compare.py $<TARGET_FILE:blendem>
                  ${CMAKE_CURRENT_BINARY_DIR}/regression-work)
 
+# The contact laws and kernels compile for a CUDA device (compile only, no GPU
+# needed): nvcc from the CUDA toolkit where the machine has one, else skipped
+# (exit 77), never passed without a compile.
+find_program(BLENDEM_NVCC nvcc HINTS /usr/local/cuda/bin)
+if(BLENDEM_NVCC)
+  add_test(NAME cuda_kernel_headers
+           COMMAND ${BLENDEM_NVCC} -std=c++20 -x cu -Werror all-warnings -I${PROJECT_SOURCE_DIR}/src -c
+                   ${CMAKE_CURRENT_SOURCE_DIR}/cuda/kernel_headers.cu -o ${CMAKE_CURRENT_BINARY_DIR}/kernel_headers.o)
+else()
+  add_test(NAME cuda_kernel_headers COMMAND /bin/sh -c "echo 'nvcc not found: the CUDA compile check is skipped'; exit 77")
+  set_tests_properties(cuda_kernel_headers PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # The rooms of src/ include only downwards, as ARCHITECTURE.md's table says;
 # and the checker fails on a tree that breaks that (tested on copies).
 add_test(NAME layering COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_layering.py ${PROJECT_SOURCE_DIR})

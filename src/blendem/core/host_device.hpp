@@ -8,11 +8,10 @@
 #endif
 
 // For the few small kernels a hot loop must not call out of line (the wall
-// shapes' switch: GCC's size heuristic would keep it a call).
-#if defined(__GNUC__) && !defined(__CUDACC__)
+// shapes' switch: GCC's size heuristic would keep it a call). Written before
+// `inline`, so not CUDA's __forceinline__, which is `inline` itself.
+#if defined(__GNUC__) || defined(__CUDACC__)
 #define BLENDEM_FORCE_INLINE __attribute__((always_inline))
-#elif defined(__CUDACC__)
-#define BLENDEM_FORCE_INLINE __forceinline__
 #else
 #define BLENDEM_FORCE_INLINE
 #endif

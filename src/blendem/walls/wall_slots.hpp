@@ -20,7 +20,7 @@ inline constexpr std::size_t kMaxWallShapes = 32767;  // what a slot's tag holds
 struct WallSlots {
   std::int16_t shape[kWallSlots] = {kNoShape, kNoShape, kNoShape, kNoShape};  // global shape index, or kNoShape
   Vec3 spring[kWallSlots];                                                    // m, tangential displacement
-  bool empty() const {
+  BLENDEM_HD bool empty() const {
     for (std::int16_t s : shape)
       if (s != kNoShape) return false;
     return true;
