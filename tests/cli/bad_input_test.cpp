@@ -113,7 +113,9 @@ TEST_F(BadCase, TimeStepAboveCriterionAllowedWhenTheCaseSaysSo) {
 // The reference case with the Hertz–Mindlin law (5 MPa: its Rayleigh criterion
 // admits the reference time step) and `extra` lines in [material].
 std::string hertz_case(const std::string& extra = "", bool keep_damping_mass = false) {
-  std::string text = edited("stiffness = \"1000 N/m\"", "contact_law = \"hertz_mindlin\"\nyoungs_modulus = \"5 MPa\"\n" + extra);
+  std::string text = edited("stiffness = \"1000 N/m\"", "youngs_modulus = \"5 MPa\"\n" + extra);
+  const std::string law = "contact_law = \"linear\"";
+  text.replace(text.find(law), law.size(), "contact_law = \"hertz_mindlin\"");
   const std::string mass = "damping_mass = \"effective\"";
   if (!keep_damping_mass) text.replace(text.find(mass), mass.size(), "");
   return text;
@@ -157,6 +159,16 @@ TEST_F(BadCase, HertzMindlinIsNotCoarseGrained) {
   std::string text = hertz_case();
   text.replace(text.find("coarse_grain = 1"), 16, "coarse_grain = 2");
   expect_located(check(text), "coarse_grain");
+}
+TEST_F(BadCase, RollingResistanceKeys) {
+  const std::string none = "rolling_resistance = \"none\"";
+  EXPECT_EQ(check(edited(none, "rolling_resistance = \"constant\"\nrolling_friction = 0.05")).code, 0);
+  expect_one_line_error(check(edited(none, "rolling_resistance = \"constant\"")), "needs rolling_friction");
+  expect_located(check(edited(none, "rolling_friction = 0.05")), "material.rolling_friction");
+  expect_located(check(edited(none, "wall_rolling_friction = 0.05")), "material.wall_rolling_friction");
+  expect_located(check(edited(none, "rolling_resistance = \"constant\"\nrolling_friction = -0.1")),
+                 "material.rolling_friction");
+  expect_located(check(edited(none, "rolling_resistance = \"epsd\"")), "material.rolling_resistance");
 }
 TEST_F(BadCase, ChoiceNotAllowed) { expect_located(check(edited("\"effective\"", "\"heavy\"")), "material.damping_mass"); }
 TEST_F(BadCase, UnknownShapeType) { expect_located(check(edited("\"box_interior\"", "\"box_inside\"")), "body[0].shape[0].type"); }

@@ -24,7 +24,7 @@ struct Setup {
 };
 
 Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool clamp, unsigned seed,
-                   double spread = 0.006, bool hertz = false) {
+                   double spread = 0.006, bool hertz = false, bool rolling = false) {
   Setup s;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -36,9 +36,11 @@ Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool cla
     m.friction = 0.3 + 0.1 * t;
     m.youngs_modulus = 5e6 * (1 + t);  // S_t near the linear k at these overlaps: some contacts slide
     m.poisson_ratio = 0.25 + 0.05 * t;
+    m.rolling_friction = 0.05 + 0.1 * t;
     s.materials.materials.push_back(m);
   }
   if (hertz) s.materials.contact_model = ContactModel::hertz_mindlin;
+  if (rolling) s.materials.rolling = RollingModel::constant;
   s.materials.damping_mass = mass;
   s.materials.clamp_normal = clamp;
   s.materials.build_pair_laws();
@@ -89,8 +91,9 @@ bool same_bits(Vec3 a, Vec3 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.
 // `uniform`: tell the kernel that every radius is the same when it is (as the
 // step does), which takes its one-radius path.
 void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass mass, bool clamp, bool nominal,
-                                bool uniform = true, bool hertz = false) {
-  Setup s = random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp, 0.006, hertz);
+                                bool uniform = true, bool hertz = false, bool rolling = false) {
+  Setup s = random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp, 0.006, hertz,
+                         rolling);
   const std::size_t n = s.particles.size();
   NeighborList scalar_list, slice_list;
   set_rows(s.offsets, s.neighbors, s.springs, scalar_list);
@@ -106,6 +109,7 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   in.uniform_radius = uniform && types == 1 && !polydisperse ? s.particles.radius[0] : 0;
   in.clamp_normal = clamp;
   in.hertz_mindlin = hertz;
+  in.rolling = rolling;
   in.dt = 1e-5;
   ASSERT_TRUE(load_slice_laws(in));
 
@@ -161,7 +165,7 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   // partner's the exact negative): each particle's total, summed in another
   // order, must agree to round-off with the half list's own sums and reactions.
   Setup fresh =
-      random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp, 0.006, hertz);
+      random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp, 0.006, hertz, rolling);
   std::vector<std::uint32_t> both_offsets{0}, both_neighbors;
   std::vector<Vec3> both_springs;
   for (std::size_t i = 0; i < n; ++i) {
@@ -202,6 +206,18 @@ TEST(PairSlice, HertzMindlinPolydisperseTwoMaterialsClampedBitwiseAsScalar) {
 }
 TEST(PairSlice, HertzMindlinOneMaterialPolydisperseBitwiseAsScalar) {
   expect_slices_match_scalar(1, true, DampingMass::effective, false, false, false, true);
+}
+
+// The constant rolling torque on top of either law.
+TEST(PairSlice, RollingResistanceOneRadiusBitwiseAsScalar) {
+  expect_slices_match_scalar(1, false, DampingMass::effective, true, true, true, false, true);
+}
+TEST(PairSlice, RollingResistancePolydisperseTwoMaterialsBitwiseAsScalar) {
+  expect_slices_match_scalar(2, true, DampingMass::effective, true, false, false, false, true);
+}
+TEST(PairSlice, RollingResistanceWithHertzMindlinBitwiseAsScalar) {
+  expect_slices_match_scalar(1, false, DampingMass::effective, false, false, true, true, true);
+  expect_slices_match_scalar(2, true, DampingMass::effective, false, false, false, true, true);
 }
 
 TEST(PairSlice, OneMaterialNominalMassesBitwiseAsScalar) {

@@ -19,6 +19,9 @@
 namespace blendem {
 
 enum class ContactModel : std::uint8_t { linear, hertz_mindlin };
+// Rolling resistance: none, or a constant directional torque ("type A" of Ai
+// et al. 2011, LIGGGHTS's `cdt`).
+enum class RollingModel : std::uint8_t { none, constant };
 
 struct ContactLaw {
   double stiffness = 0;       // N/m, normal and tangential spring (linear)
@@ -31,6 +34,8 @@ struct ContactLaw {
   ContactModel model = ContactModel::linear;
   double effective_modulus = 0;        // Pa, E* = 1/((1−ν₁²)/E₁ + (1−ν₂²)/E₂) (Hertz–Mindlin)
   double effective_shear_modulus = 0;  // Pa, G* = 1/(2(2−ν₁)(1+ν₁)/E₁ + 2(2−ν₂)(1+ν₂)/E₂)
+  RollingModel rolling = RollingModel::none;
+  double rolling_friction = 0;  // μ_r, dimensionless: the torque is μ_r·R*·k_n·δ
 };
 
 // η = β·√(m_eff·k), N·s/m (linear).
@@ -105,6 +110,21 @@ BLENDEM_HD BLENDEM_FORCE_INLINE inline void contact_force(const ContactCoefficie
   sz = sliding ? back * (cz + c.gt * vtz) : sz;
 }
 
+// The constant directional rolling torque on the particle: μ_r·R*·F_el
+// against the relative spin w = ω − ω_partner, its twist about n removed
+// (the partner takes the opposite). F_el = k_n·δ, the elastic normal force.
+// Zero while w is.
+BLENDEM_HD BLENDEM_FORCE_INLINE inline void constant_rolling_torque(double rolling_friction, double effective_radius,
+                                                                    double elastic_normal, double nx, double ny,
+                                                                    double nz, double wx, double wy, double wz,
+                                                                    double& mx, double& my, double& mz) {
+  const double w2 = wx * wx + wy * wy + wz * wz;
+  const double scale = w2 > 0 ? -rolling_friction * effective_radius * elastic_normal / std::sqrt(w2) : 0.0;
+  const double rx = scale * wx, ry = scale * wy, rz = scale * wz;
+  const double along = rx * nx + ry * ny + rz * nz;
+  mx = rx - along * nx, my = ry - along * ny, mz = rz - along * nz;
+}
+
 struct ContactGeometry {
   Vec3 normal;             // unit, from the partner towards the particle
   double overlap = 0;      // m, > 0
@@ -112,12 +132,14 @@ struct ContactGeometry {
   double damping = 0;      // N·s/m, η of this contact (linear: damping_coefficient)
   double effective_radius = 0;  // m, R* = R₁R₂/(R₁+R₂); a wall: the bead's R (Hertz–Mindlin)
   double effective_mass = 0;    // kg, m* = m₁m₂/(m₁+m₂); a wall: the bead's m (Hertz–Mindlin)
+  Vec3 relative_spin{};         // rad/s, ω − ω_partner (rolling resistance)
 };
 
 struct ContactForce {
   Vec3 force;       // N on the particle (normal + tangential)
   Vec3 tangential;  // N, the tangential part, for the torque
   double normal_magnitude = 0;  // N, signed (negative only without the clamp)
+  Vec3 rolling_torque;  // N·m on the particle (the partner takes the opposite)
 };
 
 BLENDEM_HD BLENDEM_FORCE_INLINE inline ContactCoefficients coefficients_of(const ContactLaw& law,
@@ -134,10 +156,16 @@ BLENDEM_HD inline ContactForce evaluate_contact(const ContactLaw& law, const Con
                                                 Vec3& tangential_disp) {
   const Vec3 n = g.normal, v = g.relative_velocity;
   double fn, ftx, fty, ftz;
-  contact_force(coefficients_of(law, g), law.friction, law.clamp_normal ? 0.0 : -INFINITY, g.overlap, n.x, n.y, n.z,
+  const ContactCoefficients c = coefficients_of(law, g);
+  contact_force(c, law.friction, law.clamp_normal ? 0.0 : -INFINITY, g.overlap, n.x, n.y, n.z,
                 v.x, v.y, v.z, dt, tangential_disp.x, tangential_disp.y, tangential_disp.z, fn, ftx, fty, ftz);
   const Vec3 ft{ftx, fty, ftz};
-  return {fn * n + ft, ft, fn};
+  ContactForce out{fn * n + ft, ft, fn, {}};
+  if (law.rolling == RollingModel::constant)
+    constant_rolling_torque(law.rolling_friction, g.effective_radius, c.kn * g.overlap, n.x, n.y, n.z, g.relative_spin.x,
+                            g.relative_spin.y, g.relative_spin.z, out.rolling_torque.x, out.rolling_torque.y,
+                            out.rolling_torque.z);
+  return out;
 }
 
 }  // namespace blendem

@@ -63,10 +63,14 @@ BLENDEM_HD inline PairContact pair_contact_of(std::uint32_t i, std::uint32_t j, 
   g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -Ri * n)) -
                         (p.velocity[j] + cross(p.angular_velocity[j], Rj * n));
   const ContactLaw& law = pair_law[p.type[i] * type_count + p.type[j]];
-  if (law.model == ContactModel::hertz_mindlin) {
+  if (law.model == ContactModel::hertz_mindlin || law.rolling != RollingModel::none) {
     g.effective_radius = Ri * Rj / reach;
     g.effective_mass = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
-  } else if (nominal_masses)
+    g.relative_spin = p.angular_velocity[i] - p.angular_velocity[j];
+  }
+  if (law.model == ContactModel::hertz_mindlin)
+    g.damping = 0;  // the law's own γ, from m*
+  else if (nominal_masses)
     g.damping = law.nominal_damping;
   else
     g.damping = damping_coefficient(law, particle_damping_mass ? 0.5 * (1.0 / p.inv_mass[i] + 1.0 / p.inv_mass[j])
@@ -78,6 +82,7 @@ BLENDEM_HD inline PairContact pair_contact_of(std::uint32_t i, std::uint32_t j, 
   out.force = f.force;
   out.torque = cross(-Ri * n, f.tangential);
   out.partner_torque = -cross(Rj * n, f.tangential);
+  if (law.rolling != RollingModel::none) out.torque += f.rolling_torque, out.partner_torque -= f.rolling_torque;
   out.overlap_fraction = g.overlap / (2.0 * (Ri < Rj ? Ri : Rj));
   return out;
 }
@@ -120,7 +125,10 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
     g.overlap = R - d;
     g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -R * n)) - wall_velocity;
     g.damping = nominal_masses ? law.nominal_damping : damping_coefficient(law, 1.0 / p.inv_mass[i]);
-    if (law.model == ContactModel::hertz_mindlin) g.effective_radius = R, g.effective_mass = 1.0 / p.inv_mass[i];
+    if (law.model == ContactModel::hertz_mindlin || law.rolling != RollingModel::none) {
+      g.effective_radius = R, g.effective_mass = 1.0 / p.inv_mass[i];
+      g.relative_spin = moving ? p.angular_velocity[i] - pose.angular_velocity : p.angular_velocity[i];
+    }
     Vec3* slot = wall_spring_for(slots, static_cast<std::int16_t>(s));
     Vec3 scratch;
     Vec3& spring = slot ? *slot : scratch;
@@ -128,6 +136,7 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
     const ContactForce f = evaluate_contact(law, g, dt, spring);
     out.force += f.force;
     out.torque += cross(-R * n, f.tangential);
+    if (law.rolling != RollingModel::none) out.torque += f.rolling_torque;
     ++out.contacts;
     const double fraction = g.overlap / (2.0 * R);
     if (fraction > out.max_overlap_fraction) {
@@ -137,6 +146,10 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
     load.force -= f.force;
     load.torque += dot(cross(arm, f.force), pose.axis);
     load.power += dot(f.force, wall_velocity);
+    if (law.rolling != RollingModel::none) {  // the couple on the bead, from the body
+      load.torque += dot(f.rolling_torque, pose.axis);
+      if (moving) load.power += dot(f.rolling_torque, pose.angular_velocity);
+    }
   };
   // First the shapes the bead touches, with their normals; then each contact
   // unless a deeper one of the same body shares its surface.

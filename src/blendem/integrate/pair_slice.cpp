@@ -26,6 +26,7 @@ bool load_slice_laws(PairSliceIn& in) {
     in.nominal_damping[l] = in.laws[l].nominal_damping;
     in.effective_modulus[l] = in.laws[l].effective_modulus;
     in.effective_shear_modulus[l] = in.laws[l].effective_shear_modulus;
+    in.rolling_friction[l] = in.laws[l].rolling_friction;
   }
   return true;
 }
@@ -51,7 +52,7 @@ inline double masked(double v, std::uint64_t mask) {
 // gathers do not exist); with nominal masses η is the law's. With one radius
 // for all (kUniform) the partner's is not read, and the deepest contact is
 // taken by its overlap and divided once a row (below).
-template <bool kOneType, bool kNominal, bool kParticleMass, bool kUniform = false, bool kHertz = false>
+template <bool kOneType, bool kNominal, bool kParticleMass, bool kUniform, bool kHertz, bool kRolling>
 __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, std::uint32_t slice,
                                                          SliceSums& out) {
   constexpr std::uint32_t L = kSliceRows;
@@ -68,6 +69,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
   const double* __restrict law_eta = in.nominal_damping;
   const double* __restrict law_E = in.effective_modulus;
   const double* __restrict law_G = in.effective_shear_modulus;
+  const double* __restrict law_mur = in.rolling_friction;
   const unsigned types = in.type_count;
   const double dt = in.dt;
   // The clamp as a floor (−∞: none), a select the lanes can take.
@@ -182,6 +184,10 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       double fn, ftx, fty, ftz;
       contact_force(coefficients, law_mu[law], fn_floor, overlap, nx, ny, nz, gx, gy, gz, dt, sx, sy, sz, fn, ftx,
                     fty, ftz);
+      double mrx = 0, mry = 0, mrz = 0;  // the rolling couple on the row (the partner takes −)
+      if constexpr (kRolling)
+        constant_rolling_torque(law_mur[law], Ri * Rj / reach, coefficients.kn * overlap, nx, ny, nz, wix - wjx,
+                                wiy - wjy, wiz - wjz, mrx, mry, mrz);
 
       // A pair apart keeps a zero spring and adds +0, which changes no sum
       // that starts at +0. Masks rather than selects: GCC turns this many
@@ -192,8 +198,10 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       spring[2 * L + l] = masked(sz, mask);
       const double cfx = masked(fn * nx + ftx, mask), cfy = masked(fn * ny + fty, mask),
                    cfz = masked(fn * nz + ftz, mask);
-      const double ctx = masked(ay * ftz - az * fty, mask), cty = masked(az * ftx - ax * ftz, mask),
-                   ctz = masked(ax * fty - ay * ftx, mask);
+      // The tangential force's torque, then the rolling couple on top (as the scalar kernel adds it).
+      const double ttx = ay * ftz - az * fty, tty = az * ftx - ax * ftz, ttz = ax * fty - ay * ftx;
+      const double ctx = masked(kRolling ? ttx + mrx : ttx, mask), cty = masked(kRolling ? tty + mry : tty, mask),
+                   ctz = masked(kRolling ? ttz + mrz : ttz, mask);
       fx[l] += cfx, fy[l] += cfy, fz[l] += cfz;
       tx[l] += ctx, ty[l] += cty, tz[l] += ctz;
       // The partner's side, bit for bit what its own entry of a full list
@@ -201,11 +209,14 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       // With one radius its lever is the row's reversed, and so its torque
       // the row's own, exactly.
       rfx[l] = -cfx, rfy[l] = -cfy, rfz[l] = -cfz;
-      if constexpr (kUniform) {
+      if constexpr (kUniform && !kRolling) {
         rtx[l] = ctx, rty[l] = cty, rtz[l] = ctz;
+      } else if constexpr (kUniform) {
+        rtx[l] = masked(ttx - mrx, mask), rty[l] = masked(tty - mry, mask), rtz[l] = masked(ttz - mrz, mask);
       } else {
-        rtx[l] = masked(-(by * ftz - bz * fty), mask), rty[l] = masked(-(bz * ftx - bx * ftz), mask);
-        rtz[l] = masked(-(bx * fty - by * ftx), mask);
+        const double px = -(by * ftz - bz * fty), py = -(bz * ftx - bx * ftz), pz = -(bx * fty - by * ftx);
+        rtx[l] = masked(kRolling ? px - mrx : px, mask), rty[l] = masked(kRolling ? py - mry : py, mask);
+        rtz[l] = masked(kRolling ? pz - mrz : pz, mask);
       }
       // Uniform radii: the overlap itself, its division deferred. Rounding is
       // monotonic, so the largest overlap over the same divisor gives the
@@ -277,21 +288,35 @@ void evaluate_pair_slice_scalar(const PairSliceIn& in, std::uint32_t slice, Slic
   if (in.list.live_width) std::atomic_ref(in.list.live_width[slice]).store(live_after, std::memory_order_relaxed);
 }
 
+namespace {
+
+// The case's switches picked once a slice: the template with no test left in its loop.
+template <bool kHertz, bool kRolling>
+__attribute__((always_inline)) inline void dispatch_rows(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) {
+  const bool one = in.type_count == 1, nominal = in.nominal_masses, mean = in.particle_damping_mass;
+  const bool uniform = in.uniform_radius > 0;
+  if constexpr (kHertz) {  // m* from the beads' masses: no nominal η, no paper's mass
+    if (one && uniform) return evaluate_rows<true, false, false, true, true, kRolling>(in, slice, out);
+    if (one) return evaluate_rows<true, false, false, false, true, kRolling>(in, slice, out);
+    return evaluate_rows<false, false, false, false, true, kRolling>(in, slice, out);
+  } else {
+    if (one && nominal && uniform) return evaluate_rows<true, true, false, true, false, kRolling>(in, slice, out);
+    if (one && nominal) return evaluate_rows<true, true, false, false, false, kRolling>(in, slice, out);
+    if (one && mean) return evaluate_rows<true, false, true, false, false, kRolling>(in, slice, out);
+    if (one) return evaluate_rows<true, false, false, false, false, kRolling>(in, slice, out);
+    if (nominal) return evaluate_rows<false, true, false, false, false, kRolling>(in, slice, out);
+    if (mean) return evaluate_rows<false, false, true, false, false, kRolling>(in, slice, out);
+    evaluate_rows<false, false, false, false, false, kRolling>(in, slice, out);
+  }
+}
+
+}  // namespace
+
 BLENDEM_SIMD_CLONES
 void evaluate_pair_slice(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) {
-  const bool one = in.type_count == 1, nominal = in.nominal_masses, mean = in.particle_damping_mass;
-  if (in.hertz_mindlin) {  // m* from the beads' masses: no nominal η, no paper's mass
-    if (one && in.uniform_radius > 0) return evaluate_rows<true, false, false, true, true>(in, slice, out);
-    if (one) return evaluate_rows<true, false, false, false, true>(in, slice, out);
-    return evaluate_rows<false, false, false, false, true>(in, slice, out);
-  }
-  if (one && nominal && in.uniform_radius > 0) return evaluate_rows<true, true, false, true>(in, slice, out);
-  if (one && nominal) return evaluate_rows<true, true, false>(in, slice, out);
-  if (one && mean) return evaluate_rows<true, false, true>(in, slice, out);
-  if (one) return evaluate_rows<true, false, false>(in, slice, out);
-  if (nominal) return evaluate_rows<false, true, false>(in, slice, out);
-  if (mean) return evaluate_rows<false, false, true>(in, slice, out);
-  evaluate_rows<false, false, false>(in, slice, out);
+  if (in.hertz_mindlin)
+    return in.rolling ? dispatch_rows<true, true>(in, slice, out) : dispatch_rows<true, false>(in, slice, out);
+  in.rolling ? dispatch_rows<false, true>(in, slice, out) : dispatch_rows<false, false>(in, slice, out);
 }
 
 }  // namespace blendem

@@ -60,6 +60,16 @@ Material read_material(CaseTable& t, MaterialTable& table) {
   m.friction = t.number("friction", m.friction, non_negative());
   m.wall_restitution = t.number("wall_restitution", m.wall_restitution, kRestitution);
   m.wall_friction = t.number("wall_friction", m.wall_friction, non_negative());
+  if (t.choice("rolling_resistance", "none", {"none", "constant"}) == "constant") {
+    table.rolling = RollingModel::constant;
+    if (!t.has("rolling_friction"))
+      t.fail("", "rolling_resistance = \"constant\" needs rolling_friction (μ_r, dimensionless)");
+    m.rolling_friction = t.number("rolling_friction", 0, non_negative());
+    m.wall_rolling_friction = t.number("wall_rolling_friction", m.rolling_friction, non_negative());
+  } else {
+    for (const char* key : {"rolling_friction", "wall_rolling_friction"})
+      if (t.has(key)) t.fail(key, "is a key of rolling_resistance = \"constant\"; this material has none");
+  }
   // Hertz–Mindlin meets e only unclamped (docs/CONTACT_LAWS.md), as LIGGGHTS runs it by default.
   table.clamp_normal = t.boolean("normal_force_clamp", law == "linear");
   t.finish();

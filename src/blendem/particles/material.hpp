@@ -29,6 +29,9 @@ struct Material {
   double poisson_ratio = 0.25;  // ν, in (−1, 0.5)
   double wall_youngs_modulus = 0;
   double wall_poisson_ratio = 0.25;
+  // Rolling resistance (MaterialTable::rolling): μ_r with beads and with walls.
+  double rolling_friction = 0;
+  double wall_rolling_friction = 0;
 
   double mass() const;     // kg
   double inertia() const;  // kg·m², solid sphere
@@ -40,6 +43,7 @@ struct MaterialTable {
   DampingMass damping_mass = DampingMass::effective;
   bool clamp_normal = true;
   ContactModel contact_model = ContactModel::linear;  // every pair's and every wall's
+  RollingModel rolling = RollingModel::none;          // every pair's and every wall's
   std::vector<ContactLaw> pair_law;  // [type_a * count + type_b]
 
   std::size_t count() const { return materials.size(); }
@@ -50,7 +54,7 @@ struct MaterialTable {
 
 // The law between a particle of `material` and a wall with the given values.
 ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal,
-                            ContactModel model = ContactModel::linear);
+                            ContactModel model = ContactModel::linear, RollingModel rolling = RollingModel::none);
 
 // Hertz–Mindlin's effective moduli of two materials (E, ν each), Pa.
 double effective_youngs_modulus(double e1, double nu1, double e2, double nu2);
