@@ -170,6 +170,26 @@ TEST_F(BadCase, RollingResistanceKeys) {
                  "material.rolling_friction");
   expect_located(check(edited(none, "rolling_resistance = \"epsd\"")), "material.rolling_resistance");
 }
+TEST_F(BadCase, CohesionKeys) {
+  const std::string none = "cohesion = \"none\"";
+  const auto with = [&](const std::string& lines) {
+    std::string text = hertz_case();
+    text.replace(text.find(none), none.size(), lines);
+    return text;
+  };
+  EXPECT_EQ(check(with("cohesion = \"sjkr\"\ncohesion_energy_density = \"1e5 J/m3\"")).code, 0);
+  expect_one_line_error(check(with("cohesion = \"sjkr\"")), "needs cohesion_energy_density");
+  expect_located(check(with("cohesion_energy_density = 1e5")), "material.cohesion_energy_density");
+  expect_located(check(with("cohesion = \"sjkr\"\ncohesion_energy_density = \"1e5 N/m\"")),
+                 "material.cohesion_energy_density");
+  expect_located(check(with("cohesion = \"sjkr\"\ncohesion_energy_density = -1")),
+                 "material.cohesion_energy_density");
+  expect_located(check(with("cohesion = \"jkr\"")), "material.cohesion");
+  // On the linear spring: refused, with the reason.
+  const Outcome o = check(edited(none, "cohesion = \"sjkr\"\ncohesion_energy_density = 1e5"));
+  expect_located(o, "material.cohesion");
+  EXPECT_NE(o.err.find("hertz_mindlin"), std::string::npos) << o.err;
+}
 TEST_F(BadCase, ChoiceNotAllowed) { expect_located(check(edited("\"effective\"", "\"heavy\"")), "material.damping_mass"); }
 TEST_F(BadCase, UnknownShapeType) { expect_located(check(edited("\"box_interior\"", "\"box_inside\"")), "body[0].shape[0].type"); }
 TEST_F(BadCase, BoxMaxBelowMin) { expect_located(check(edited("max = [0.02, 0.04, 0.02]", "max = [0.02, -0.04, 0.02]")), "body[0].shape[0].max"); }

@@ -24,7 +24,7 @@ struct Setup {
 };
 
 Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool clamp, unsigned seed,
-                   double spread = 0.006, bool hertz = false, bool rolling = false) {
+                   double spread = 0.006, bool hertz = false, bool rolling = false, bool cohesion = false) {
   Setup s;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -37,10 +37,12 @@ Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool cla
     m.youngs_modulus = 5e6 * (1 + t);  // S_t near the linear k at these overlaps: some contacts slide
     m.poisson_ratio = 0.25 + 0.05 * t;
     m.rolling_friction = 0.05 + 0.1 * t;
+    m.cohesion_energy_density = 2e5 * (1 + t);  // k_c·A near the normal force at these overlaps
     s.materials.materials.push_back(m);
   }
   if (hertz) s.materials.contact_model = ContactModel::hertz_mindlin;
   if (rolling) s.materials.rolling = RollingModel::constant;
+  if (cohesion) s.materials.cohesion = CohesionModel::sjkr;
   s.materials.damping_mass = mass;
   s.materials.clamp_normal = clamp;
   s.materials.build_pair_laws();
@@ -91,9 +93,9 @@ bool same_bits(Vec3 a, Vec3 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.
 // `uniform`: tell the kernel that every radius is the same when it is (as the
 // step does), which takes its one-radius path.
 void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass mass, bool clamp, bool nominal,
-                                bool uniform = true, bool hertz = false, bool rolling = false) {
+                                bool uniform = true, bool hertz = false, bool rolling = false, bool cohesion = false) {
   Setup s = random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp, 0.006, hertz,
-                         rolling);
+                         rolling, cohesion);
   const std::size_t n = s.particles.size();
   NeighborList scalar_list, slice_list;
   set_rows(s.offsets, s.neighbors, s.springs, scalar_list);
@@ -110,6 +112,7 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   in.clamp_normal = clamp;
   in.hertz_mindlin = hertz;
   in.rolling = rolling;
+  in.cohesion = cohesion;
   in.dt = 1e-5;
   ASSERT_TRUE(load_slice_laws(in));
 
@@ -165,7 +168,8 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   // partner's the exact negative): each particle's total, summed in another
   // order, must agree to round-off with the half list's own sums and reactions.
   Setup fresh =
-      random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp, 0.006, hertz, rolling);
+      random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp, 0.006, hertz, rolling,
+                   cohesion);
   std::vector<std::uint32_t> both_offsets{0}, both_neighbors;
   std::vector<Vec3> both_springs;
   for (std::size_t i = 0; i < n; ++i) {
@@ -218,6 +222,14 @@ TEST(PairSlice, RollingResistancePolydisperseTwoMaterialsBitwiseAsScalar) {
 TEST(PairSlice, RollingResistanceWithHertzMindlinBitwiseAsScalar) {
   expect_slices_match_scalar(1, false, DampingMass::effective, false, false, true, true, true);
   expect_slices_match_scalar(2, true, DampingMass::effective, false, false, false, true, true);
+}
+
+// The simplified JKR cohesion, alone and with rolling resistance, on either law.
+TEST(PairSlice, CohesionBitwiseAsScalar) {
+  expect_slices_match_scalar(1, false, DampingMass::effective, true, true, true, false, false, true);
+  expect_slices_match_scalar(2, true, DampingMass::effective, false, false, false, true, false, true);
+  expect_slices_match_scalar(1, false, DampingMass::effective, false, false, true, true, true, true);
+  expect_slices_match_scalar(2, true, DampingMass::particle, true, false, false, false, true, true);
 }
 
 TEST(PairSlice, OneMaterialNominalMassesBitwiseAsScalar) {

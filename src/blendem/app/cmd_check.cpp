@@ -157,6 +157,9 @@ int check_command(const std::string& case_file) {
   if (model.materials.rolling == RollingModel::constant)
     std::printf("rolling resistance constant torque μ_r·R*·F_n, μ_r = %.3g with beads, %.3g with walls\n",
                 m.rolling_friction, m.wall_rolling_friction);
+  if (model.materials.cohesion == CohesionModel::sjkr)
+    std::printf("cohesion           simplified JKR (LIGGGHTS's sjkr): k_c = %.4g J/m³ with beads, %.4g with walls\n",
+                m.cohesion_energy_density, m.wall_cohesion_energy_density);
   std::printf("steps              %.0f for %.4g s\n", std::round(c.duration / model.time_step), c.duration);
   // The overlap under a load F on a wall: F/k, or Hertz's (3F/(4E*·√R))^(2/3).
   const auto overlap_under = [&](double force) {

@@ -22,6 +22,9 @@ enum class ContactModel : std::uint8_t { linear, hertz_mindlin };
 // Rolling resistance: none, or a constant directional torque ("type A" of Ai
 // et al. 2011, LIGGGHTS's `cdt`).
 enum class RollingModel : std::uint8_t { none, constant };
+// Cohesion: none, or the simplified JKR that LIGGGHTS ships (`cohesion sjkr`):
+// an attraction k_c·A over the area A where the two surfaces cross.
+enum class CohesionModel : std::uint8_t { none, sjkr };
 
 struct ContactLaw {
   double stiffness = 0;       // N/m, normal and tangential spring (linear)
@@ -36,6 +39,8 @@ struct ContactLaw {
   double effective_shear_modulus = 0;  // Pa, G* = 1/(2(2−ν₁)(1+ν₁)/E₁ + 2(2−ν₂)(1+ν₂)/E₂)
   RollingModel rolling = RollingModel::none;
   double rolling_friction = 0;  // μ_r, dimensionless: the torque is μ_r·R*·k_n·δ
+  CohesionModel cohesion = CohesionModel::none;
+  double cohesion_energy_density = 0;  // J/m³, k_c: the attraction is k_c·A
 };
 
 // η = β·√(m_eff·k), N·s/m (linear).
@@ -72,15 +77,20 @@ BLENDEM_HD BLENDEM_FORCE_INLINE inline ContactCoefficients hertz_mindlin_coeffic
 // Advances the tangential spring s (m, in: last step's; out: this step's) and
 // returns the signed normal magnitude fn and the tangential force ft. The
 // normal force is floored at `fn_floor` (0 with the clamp, −∞ without).
+// With kCohesion, `cohesion` (N, ≤ 0) is added to the normal force after the
+// floor, and so also lowers the Coulomb limit, as LIGGGHTS adds it.
+template <bool kCohesion = false>
 BLENDEM_HD BLENDEM_FORCE_INLINE inline void contact_force(const ContactCoefficients& c, double friction,
                                                           double fn_floor, double overlap, double nx, double ny,
                                                           double nz, double gx, double gy, double gz, double dt,
                                                           double& sx, double& sy, double& sz, double& fn,
-                                                          double& ftx, double& fty, double& ftz) {
+                                                          double& ftx, double& fty, double& ftz,
+                                                          double cohesion = 0) {
   const double vn = gx * nx + gy * ny + gz * nz;
   const double vtx = gx - vn * nx, vty = gy - vn * ny, vtz = gz - vn * nz;
   fn = c.kn * overlap - c.gn * vn;
   fn = fn < fn_floor ? fn_floor : fn;
+  if constexpr (kCohesion) fn += cohesion;
 
   // Turn the spring into the current tangent plane, keeping its length, so that
   // a contact that rolls round the particle does not lose or gain stored energy.
@@ -125,6 +135,16 @@ BLENDEM_HD BLENDEM_FORCE_INLINE inline void constant_rolling_torque(double rolli
   mx = rx - along * nx, my = ry - along * ny, mz = rz - along * nz;
 }
 
+// The simplified JKR's areas, m²: where two spheres at centre distance r cross,
+// π/4·(−(r−R₁−R₂)(r+R₁−R₂)(r−R₁+R₂)(r+R₁+R₂))/r²; a sphere and a plane at
+// distance d from its centre, π·(R² − d²).
+BLENDEM_HD BLENDEM_FORCE_INLINE inline double sjkr_pair_area(double r, double ri, double rj) {
+  return -0.7853981633974483 * ((r - ri - rj) * (r + ri - rj) * (r - ri + rj) * (r + ri + rj)) / (r * r);
+}
+BLENDEM_HD BLENDEM_FORCE_INLINE inline double sjkr_wall_area(double radius, double distance) {
+  return 3.141592653589793 * (radius * radius - distance * distance);
+}
+
 struct ContactGeometry {
   Vec3 normal;             // unit, from the partner towards the particle
   double overlap = 0;      // m, > 0
@@ -133,6 +153,7 @@ struct ContactGeometry {
   double effective_radius = 0;  // m, R* = R₁R₂/(R₁+R₂); a wall: the bead's R (Hertz–Mindlin)
   double effective_mass = 0;    // kg, m* = m₁m₂/(m₁+m₂); a wall: the bead's m (Hertz–Mindlin)
   Vec3 relative_spin{};         // rad/s, ω − ω_partner (rolling resistance)
+  double cohesion_area = 0;     // m², where the surfaces cross (cohesion)
 };
 
 struct ContactForce {
@@ -157,8 +178,14 @@ BLENDEM_HD inline ContactForce evaluate_contact(const ContactLaw& law, const Con
   const Vec3 n = g.normal, v = g.relative_velocity;
   double fn, ftx, fty, ftz;
   const ContactCoefficients c = coefficients_of(law, g);
-  contact_force(c, law.friction, law.clamp_normal ? 0.0 : -INFINITY, g.overlap, n.x, n.y, n.z,
-                v.x, v.y, v.z, dt, tangential_disp.x, tangential_disp.y, tangential_disp.z, fn, ftx, fty, ftz);
+  const double floor = law.clamp_normal ? 0.0 : -INFINITY;
+  Vec3& s = tangential_disp;
+  if (law.cohesion != CohesionModel::none)
+    contact_force<true>(c, law.friction, floor, g.overlap, n.x, n.y, n.z, v.x, v.y, v.z, dt, s.x, s.y, s.z, fn, ftx,
+                        fty, ftz, -law.cohesion_energy_density * g.cohesion_area);
+  else
+    contact_force(c, law.friction, floor, g.overlap, n.x, n.y, n.z, v.x, v.y, v.z, dt, s.x, s.y, s.z, fn, ftx, fty,
+                  ftz);
   const Vec3 ft{ftx, fty, ftz};
   ContactForce out{fn * n + ft, ft, fn, {}};
   if (law.rolling == RollingModel::constant)

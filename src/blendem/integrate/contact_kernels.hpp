@@ -75,6 +75,7 @@ BLENDEM_HD inline PairContact pair_contact_of(std::uint32_t i, std::uint32_t j, 
   else
     g.damping = damping_coefficient(law, particle_damping_mass ? 0.5 * (1.0 / p.inv_mass[i] + 1.0 / p.inv_mass[j])
                                                                : 1.0 / (p.inv_mass[i] + p.inv_mass[j]));
+  if (law.cohesion != CohesionModel::none) g.cohesion_area = sjkr_pair_area(dist, Ri, Rj);
   Vec3 spring = spring_at(list.springs, e);
   const ContactForce f = evaluate_contact(law, g, dt, spring);
   set_spring(list.springs, e, spring);
@@ -129,6 +130,7 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
       g.effective_radius = R, g.effective_mass = 1.0 / p.inv_mass[i];
       g.relative_spin = moving ? p.angular_velocity[i] - pose.angular_velocity : p.angular_velocity[i];
     }
+    if (law.cohesion != CohesionModel::none) g.cohesion_area = sjkr_wall_area(R, d);
     Vec3* slot = wall_spring_for(slots, static_cast<std::int16_t>(s));
     Vec3 scratch;
     Vec3& spring = slot ? *slot : scratch;

@@ -15,7 +15,7 @@ void Model::build_contact_laws() {
     for (const Material& m : materials.materials)
       wall_law.push_back(
           wall_contact_law(m, body.restitution, body.friction, materials.clamp_normal, materials.contact_model,
-                           materials.rolling));
+                           materials.rolling, materials.cohesion));
 }
 
 double body_distance_at_rest(const Model& model, unsigned body, Vec3 r_world) {

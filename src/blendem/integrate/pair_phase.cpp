@@ -149,6 +149,7 @@ void pair_forces(const Model& model, State& state) {
   in.clamp_normal = model.materials.clamp_normal;
   in.hertz_mindlin = model.materials.contact_model == ContactModel::hertz_mindlin;
   in.rolling = model.materials.rolling == RollingModel::constant;
+  in.cohesion = model.materials.cohesion == CohesionModel::sjkr;
   in.dt = model.time_step;
   const bool vectorised = load_slice_laws(in) && pair_slice_vectorised();
   const NeighborList& list = state.neighbors;

@@ -27,6 +27,7 @@ bool load_slice_laws(PairSliceIn& in) {
     in.effective_modulus[l] = in.laws[l].effective_modulus;
     in.effective_shear_modulus[l] = in.laws[l].effective_shear_modulus;
     in.rolling_friction[l] = in.laws[l].rolling_friction;
+    in.cohesion_energy_density[l] = in.laws[l].cohesion_energy_density;
   }
   return true;
 }
@@ -52,7 +53,8 @@ inline double masked(double v, std::uint64_t mask) {
 // gathers do not exist); with nominal masses η is the law's. With one radius
 // for all (kUniform) the partner's is not read, and the deepest contact is
 // taken by its overlap and divided once a row (below).
-template <bool kOneType, bool kNominal, bool kParticleMass, bool kUniform, bool kHertz, bool kRolling>
+template <bool kOneType, bool kNominal, bool kParticleMass, bool kUniform, bool kHertz, bool kRolling,
+          bool kCohesion>
 __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, std::uint32_t slice,
                                                          SliceSums& out) {
   constexpr std::uint32_t L = kSliceRows;
@@ -70,6 +72,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
   const double* __restrict law_E = in.effective_modulus;
   const double* __restrict law_G = in.effective_shear_modulus;
   const double* __restrict law_mur = in.rolling_friction;
+  const double* __restrict law_kc = in.cohesion_energy_density;
   const unsigned types = in.type_count;
   const double dt = in.dt;
   // The clamp as a floor (−∞: none), a select the lanes can take.
@@ -182,8 +185,9 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       }
       double sx = spring[l], sy = spring[L + l], sz = spring[2 * L + l];
       double fn, ftx, fty, ftz;
-      contact_force(coefficients, law_mu[law], fn_floor, overlap, nx, ny, nz, gx, gy, gz, dt, sx, sy, sz, fn, ftx,
-                    fty, ftz);
+      const double cohesion = kCohesion ? -law_kc[law] * sjkr_pair_area(dist, Ri, Rj) : 0.0;
+      contact_force<kCohesion>(coefficients, law_mu[law], fn_floor, overlap, nx, ny, nz, gx, gy, gz, dt, sx, sy, sz,
+                               fn, ftx, fty, ftz, cohesion);
       double mrx = 0, mry = 0, mrz = 0;  // the rolling couple on the row (the partner takes −)
       if constexpr (kRolling)
         constant_rolling_torque(law_mur[law], Ri * Rj / reach, coefficients.kn * overlap, nx, ny, nz, wix - wjx,
@@ -291,22 +295,22 @@ void evaluate_pair_slice_scalar(const PairSliceIn& in, std::uint32_t slice, Slic
 namespace {
 
 // The case's switches picked once a slice: the template with no test left in its loop.
-template <bool kHertz, bool kRolling>
+template <bool kHertz, bool kRolling, bool kCohesion>
 __attribute__((always_inline)) inline void dispatch_rows(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) {
   const bool one = in.type_count == 1, nominal = in.nominal_masses, mean = in.particle_damping_mass;
   const bool uniform = in.uniform_radius > 0;
   if constexpr (kHertz) {  // m* from the beads' masses: no nominal η, no paper's mass
-    if (one && uniform) return evaluate_rows<true, false, false, true, true, kRolling>(in, slice, out);
-    if (one) return evaluate_rows<true, false, false, false, true, kRolling>(in, slice, out);
-    return evaluate_rows<false, false, false, false, true, kRolling>(in, slice, out);
+    if (one && uniform) return evaluate_rows<true, false, false, true, true, kRolling, kCohesion>(in, slice, out);
+    if (one) return evaluate_rows<true, false, false, false, true, kRolling, kCohesion>(in, slice, out);
+    return evaluate_rows<false, false, false, false, true, kRolling, kCohesion>(in, slice, out);
   } else {
-    if (one && nominal && uniform) return evaluate_rows<true, true, false, true, false, kRolling>(in, slice, out);
-    if (one && nominal) return evaluate_rows<true, true, false, false, false, kRolling>(in, slice, out);
-    if (one && mean) return evaluate_rows<true, false, true, false, false, kRolling>(in, slice, out);
-    if (one) return evaluate_rows<true, false, false, false, false, kRolling>(in, slice, out);
-    if (nominal) return evaluate_rows<false, true, false, false, false, kRolling>(in, slice, out);
-    if (mean) return evaluate_rows<false, false, true, false, false, kRolling>(in, slice, out);
-    evaluate_rows<false, false, false, false, false, kRolling>(in, slice, out);
+    if (one && nominal && uniform) return evaluate_rows<true, true, false, true, false, kRolling, kCohesion>(in, slice, out);
+    if (one && nominal) return evaluate_rows<true, true, false, false, false, kRolling, kCohesion>(in, slice, out);
+    if (one && mean) return evaluate_rows<true, false, true, false, false, kRolling, kCohesion>(in, slice, out);
+    if (one) return evaluate_rows<true, false, false, false, false, kRolling, kCohesion>(in, slice, out);
+    if (nominal) return evaluate_rows<false, true, false, false, false, kRolling, kCohesion>(in, slice, out);
+    if (mean) return evaluate_rows<false, false, true, false, false, kRolling, kCohesion>(in, slice, out);
+    evaluate_rows<false, false, false, false, false, kRolling, kCohesion>(in, slice, out);
   }
 }
 
@@ -314,9 +318,17 @@ __attribute__((always_inline)) inline void dispatch_rows(const PairSliceIn& in, 
 
 BLENDEM_SIMD_CLONES
 void evaluate_pair_slice(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) {
-  if (in.hertz_mindlin)
-    return in.rolling ? dispatch_rows<true, true>(in, slice, out) : dispatch_rows<true, false>(in, slice, out);
-  in.rolling ? dispatch_rows<false, true>(in, slice, out) : dispatch_rows<false, false>(in, slice, out);
+  const int extras = (in.rolling ? 1 : 0) + (in.cohesion ? 2 : 0);
+  if (in.hertz_mindlin) {
+    if (extras == 0) return dispatch_rows<true, false, false>(in, slice, out);
+    if (extras == 1) return dispatch_rows<true, true, false>(in, slice, out);
+    if (extras == 2) return dispatch_rows<true, false, true>(in, slice, out);
+    return dispatch_rows<true, true, true>(in, slice, out);
+  }
+  if (extras == 0) return dispatch_rows<false, false, false>(in, slice, out);
+  if (extras == 1) return dispatch_rows<false, true, false>(in, slice, out);
+  if (extras == 2) return dispatch_rows<false, false, true>(in, slice, out);
+  dispatch_rows<false, true, true>(in, slice, out);
 }
 
 }  // namespace blendem

@@ -70,6 +70,20 @@ Material read_material(CaseTable& t, MaterialTable& table) {
     for (const char* key : {"rolling_friction", "wall_rolling_friction"})
       if (t.has(key)) t.fail(key, "is a key of rolling_resistance = \"constant\"; this material has none");
   }
+  if (t.choice("cohesion", "none", {"none", "sjkr"}) == "sjkr") {
+    if (law != "hertz_mindlin")
+      t.fail("cohesion", "\"sjkr\" needs contact_law = \"hertz_mindlin\": on the linear spring its attraction "
+                         "has no pull-off force (docs/CONTACT_LAWS.md)");
+    table.cohesion = CohesionModel::sjkr;
+    if (!t.has("cohesion_energy_density"))
+      t.fail("", "cohesion = \"sjkr\" needs cohesion_energy_density (J/m³)");
+    m.cohesion_energy_density = t.quantity("cohesion_energy_density", dim::pressure, 0, non_negative());
+    m.wall_cohesion_energy_density =
+        t.quantity("wall_cohesion_energy_density", dim::pressure, m.cohesion_energy_density, non_negative());
+  } else {
+    for (const char* key : {"cohesion_energy_density", "wall_cohesion_energy_density"})
+      if (t.has(key)) t.fail(key, "is a key of cohesion = \"sjkr\"; this material has none");
+  }
   // Hertz–Mindlin meets e only unclamped (docs/CONTACT_LAWS.md), as LIGGGHTS runs it by default.
   table.clamp_normal = t.boolean("normal_force_clamp", law == "linear");
   t.finish();

@@ -51,6 +51,9 @@ void MaterialTable::build_pair_laws() {
       law.clamp_normal = clamp_normal;
       law.rolling = rolling;
       law.rolling_friction = rolling == RollingModel::none ? 0 : 0.5 * (ma.rolling_friction + mb.rolling_friction);
+      law.cohesion = cohesion;
+      law.cohesion_energy_density =
+          cohesion == CohesionModel::none ? 0 : 0.5 * (ma.cohesion_energy_density + mb.cohesion_energy_density);
       if (contact_model == ContactModel::hertz_mindlin) {
         set_hertz(law, ma.youngs_modulus, ma.poisson_ratio, mb.youngs_modulus, mb.poisson_ratio, restitution);
         continue;
@@ -65,10 +68,12 @@ void MaterialTable::build_pair_laws() {
 }
 
 ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal,
-                            ContactModel model, RollingModel rolling) {
+                            ContactModel model, RollingModel rolling, CohesionModel cohesion) {
   ContactLaw law{material.stiffness, damping_factor_from_restitution(restitution), friction, clamp_normal, 0};
   law.rolling = rolling;
   law.rolling_friction = rolling == RollingModel::none ? 0 : material.wall_rolling_friction;
+  law.cohesion = cohesion;
+  law.cohesion_energy_density = cohesion == CohesionModel::none ? 0 : material.wall_cohesion_energy_density;
   if (model == ContactModel::hertz_mindlin) {
     const bool own = material.wall_youngs_modulus == 0;
     set_hertz(law, material.youngs_modulus, material.poisson_ratio,

@@ -32,6 +32,9 @@ struct Material {
   // Rolling resistance (MaterialTable::rolling): μ_r with beads and with walls.
   double rolling_friction = 0;
   double wall_rolling_friction = 0;
+  // Cohesion (MaterialTable::cohesion): k_c, J/m³, with beads and with walls.
+  double cohesion_energy_density = 0;
+  double wall_cohesion_energy_density = 0;
 
   double mass() const;     // kg
   double inertia() const;  // kg·m², solid sphere
@@ -44,6 +47,7 @@ struct MaterialTable {
   bool clamp_normal = true;
   ContactModel contact_model = ContactModel::linear;  // every pair's and every wall's
   RollingModel rolling = RollingModel::none;          // every pair's and every wall's
+  CohesionModel cohesion = CohesionModel::none;       // every pair's and every wall's
   std::vector<ContactLaw> pair_law;  // [type_a * count + type_b]
 
   std::size_t count() const { return materials.size(); }
@@ -54,7 +58,8 @@ struct MaterialTable {
 
 // The law between a particle of `material` and a wall with the given values.
 ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal,
-                            ContactModel model = ContactModel::linear, RollingModel rolling = RollingModel::none);
+                            ContactModel model = ContactModel::linear, RollingModel rolling = RollingModel::none,
+                            CohesionModel cohesion = CohesionModel::none);
 
 // Hertz–Mindlin's effective moduli of two materials (E, ν each), Pa.
 double effective_youngs_modulus(double e1, double nu1, double e2, double nu2);
