@@ -40,6 +40,14 @@ if not failures:
     # Particle arrays alone: id, type, radius, 1/m, 1/I, five Vec3 and the wall-set index.
     if not 4 + 2 + 3 * 8 + 5 * 24 + 4 <= parts["particles"] < 400:
         failures.append(f"particle arrays {parts['particles']} bytes a bead")
+# The other laws on the same settled bed: it says which, and runs.
+hertz = subprocess.run([exe, "bench", "-n", "2000", "-s", "3", "-t", "1", "--cache", os.path.join(work, "cache"),
+                        "--law", "hertz_mindlin+rolling"], capture_output=True, text=True)
+if hertz.returncode != 0 or "particle-steps/s" not in hertz.stdout or "Hertz–Mindlin" not in hertz.stderr:
+    failures.append(f"--law hertz_mindlin+rolling: exit {hertz.returncode}, {hertz.stderr.strip()}")
+wrong = subprocess.run([exe, "bench", "--law", "jkr"], capture_output=True, text=True)
+if wrong.returncode == 0:
+    failures.append("--law jkr accepted")
 for f in failures:
     print(f)
 sys.exit(1 if failures else 0)

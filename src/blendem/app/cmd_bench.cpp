@@ -62,6 +62,23 @@ double median_seconds(int repeats, Work&& work) {
   return t[t.size() / 2];
 }
 
+// The bed's beads with Hertz–Mindlin (and the constant rolling torque): E and
+// ν of a soft DEM glass whose Rayleigh criterion admits Table 1's Δt.
+void use_hertz_mindlin(Model& model, bool rolling) {
+  MaterialTable& table = model.materials;
+  table.contact_model = ContactModel::hertz_mindlin;
+  table.clamp_normal = false;
+  for (Material& m : table.materials) {
+    m.youngs_modulus = m.wall_youngs_modulus = 5e6;
+    m.poisson_ratio = m.wall_poisson_ratio = 0.3;
+    m.rolling_friction = m.wall_rolling_friction = 0.1;
+  }
+  if (rolling) table.rolling = RollingModel::constant;
+  model.build_contact_laws();
+  log_line(std::string("the beads with Hertz–Mindlin (E = 5 MPa, ν = 0.3)") +
+           (rolling ? " and the constant rolling torque (μ_r = 0.1)" : ""));
+}
+
 }  // namespace
 
 int bench_command(const BenchOptions& options) {
@@ -92,6 +109,13 @@ int bench_command(const BenchOptions& options) {
   }
   Model& model = bed.model;
   State& state = bed.state;
+  if (options.law != "linear") {
+    if (!options.from_run.empty()) {
+      std::fprintf(stderr, "blendem: error: bench: --law is for the built-in beds; a run folder has its case's law\n");
+      return kExitBadInput;
+    }
+    use_hertz_mindlin(model, options.law == "hertz_mindlin+rolling");
+  }
   std::uint64_t rebuilds_before = 0;
   double wall = 0;
   CoreShare core_share(threads);

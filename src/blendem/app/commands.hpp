@@ -30,6 +30,9 @@ struct BenchOptions {
   int threads = 0;
   std::string json_file, cache_dir;
   std::string from_run;  // benchmark the state of this run folder's checkpoint instead
+  // The contact law of the bed or mixer: "linear" (Table 1), "hertz_mindlin"
+  // or "hertz_mindlin+rolling" (E = 5 MPa, ν = 0.3, μ_r = 0.1: the same beads).
+  std::string law = "linear";
 };
 int bench_command(const BenchOptions& options);
 

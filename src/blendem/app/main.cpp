@@ -76,6 +76,10 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--from-run", bench.from_run,
                         "benchmark the state of a run folder's checkpoint (its case, walls and motion) instead: e.g.\n"
                         "the paper's mixer after `blendem run cases/paper/case_1-3.toml` stopped early; nothing is written");
+  bench_cmd->add_option("--law", bench.law,
+                        "the contact law: linear (Table 1, default), hertz_mindlin or hertz_mindlin+rolling (E = 5 MPa,\n"
+                        "ν = 0.3, unclamped; with the constant rolling torque, μ_r = 0.1), on the same settled beds")
+      ->check(CLI::IsMember({"linear", "hertz_mindlin", "hertz_mindlin+rolling"}));
   bench_cmd->add_option("--cache", bench.cache_dir,
                         "folder for the settled beds (default: $BLENDEM_CACHE or ~/.cache/blendem)");
 
