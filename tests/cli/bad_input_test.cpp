@@ -190,6 +190,49 @@ TEST_F(BadCase, CohesionKeys) {
   expect_located(o, "material.cohesion");
   EXPECT_NE(o.err.find("hertz_mindlin"), std::string::npos) << o.err;
 }
+// The reference case with [particles.size] holding `lines` (and no material.diameter).
+std::string sized_case(const std::string& lines) {
+  std::string text = edited("diameter = \"1.5 mm\"", "");
+  const std::string spacing = "spacing = \"1.65 mm\"";
+  text.replace(text.find(spacing), spacing.size(), "spacing = \"2.5 mm\"");
+  text.replace(text.find("[fill]"), 6, "[particles.size]\n" + lines + "\n[fill]");
+  return text;
+}
+TEST_F(BadCase, SizeDistributions) {
+  EXPECT_EQ(check(sized_case("distribution = \"normal\"\nmean = \"1.5 mm\"\nstd = \"0.2 mm\"\nmin = \"1.1 mm\"\n"
+                             "max = \"1.9 mm\"")).code, 0);
+  EXPECT_EQ(check(sized_case("distribution = \"sieve\"\nedges = [\"1 mm\", \"1.2 mm\", \"2 mm\"]\n"
+                             "mass_fractions = [0.5, 0.5]")).code, 0);
+  // Fractions that do not sum to 1, one too few, edges that do not ascend.
+  const std::string edges = "distribution = \"sieve\"\nedges = [\"1 mm\", \"1.2 mm\", \"2 mm\"]\n";
+  expect_located(check(sized_case(edges + "mass_fractions = [0.5, 0.4]")), "particles.size.mass_fractions");
+  expect_located(check(sized_case(edges + "mass_fractions = [1.0]")), "particles.size.mass_fractions");
+  expect_located(check(sized_case("distribution = \"sieve\"\nedges = [\"1 mm\", \"1 mm\"]\nmass_fractions = [1]")),
+                 "particles.size.edges");
+  expect_located(check(sized_case("distribution = \"sieve\"\nedges = [\"1 N\", \"2 N\"]\nmass_fractions = [1]")),
+                 "particles.size.edges");
+  // Cut-offs that leave nothing, or nearly nothing, of the distribution.
+  const std::string normal = "distribution = \"normal\"\nmean = \"1.5 mm\"\nstd = \"0.01 mm\"\n";
+  expect_located(check(sized_case(normal + "min = \"1.8 mm\"\nmax = \"1.9 mm\"")), "particles.size.min");
+  expect_located(check(sized_case(normal + "min = \"1.9 mm\"\nmax = \"1.8 mm\"")), "particles.size.max");
+  // A key of another kind, a missing key, a σ_g of 1, an unknown kind.
+  expect_located(check(sized_case("distribution = \"fixed\"\ndiameter = \"1.5 mm\"\nstd = \"0.1 mm\"")),
+                 "particles.size.std");
+  expect_one_line_error(check(sized_case("distribution = \"normal\"\nmean = \"1.5 mm\"")), "needs std");
+  expect_located(check(sized_case("distribution = \"lognormal\"\nmedian = \"1.5 mm\"\ngeometric_std = 1\n"
+                                  "min = \"1 mm\"\nmax = \"2 mm\"")),
+                 "particles.size.geometric_std");
+  expect_located(check(sized_case("distribution = \"bimodal\"")), "particles.size.distribution");
+  // The material's diameter as well as the sizes; a lattice narrower than the largest bead.
+  std::string both = sized_case("distribution = \"fixed\"\ndiameter = \"1.5 mm\"");
+  both.replace(both.find("density ="), 9, "diameter = \"1 mm\"\ndensity =");
+  expect_located(check(both), "material.diameter");
+  std::string tight = sized_case("distribution = \"fixed\"\ndiameter = \"3 mm\"");
+  expect_located(check(tight), "particles.spacing");
+  std::string coarse = sized_case("distribution = \"fixed\"\ndiameter = \"1.5 mm\"");
+  coarse.replace(coarse.find("coarse_grain = 1"), 16, "coarse_grain = 2");
+  expect_located(check(coarse), "coarse_grain");
+}
 TEST_F(BadCase, ChoiceNotAllowed) { expect_located(check(edited("\"effective\"", "\"heavy\"")), "material.damping_mass"); }
 TEST_F(BadCase, UnknownShapeType) { expect_located(check(edited("\"box_interior\"", "\"box_inside\"")), "body[0].shape[0].type"); }
 TEST_F(BadCase, BoxMaxBelowMin) { expect_located(check(edited("max = [0.02, 0.04, 0.02]", "max = [0.02, -0.04, 0.02]")), "body[0].shape[0].max"); }

@@ -196,3 +196,44 @@ container = true
 
 }  // namespace
 }  // namespace blendem
+
+namespace blendem {
+namespace {
+
+// [particles.size]: the material's diameter is the volume-mean one, the time
+// step is judged on the smallest bead, the lattice on the largest, and each
+// bead's diameter is drawn.
+TEST(CaseFile, SizeDistributionSetsTheExtremesWhereEachMatters) {
+  const Case c = load_case(write_case(R"(
+[particles]
+count = 50
+region_min = [0.001, 0.001, 0.001]
+region_max = [0.019, 0.03, 0.019]
+[particles.size]
+distribution = "sieve"
+edges = ["1 mm", "1.2 mm", "2 mm", "2.4 mm"]
+mass_fractions = [0.4, 0, 0.6]
+[[body]]
+container = true
+  [[body.shape]]
+  type = "box_interior"
+  min = [0, 0, 0]
+  max = [0.02, 0.04, 0.02]
+)"));
+  const Material& m = c.model.materials.materials[0];
+  // n_k ∝ w_k / mean d³, d uniform within the class.
+  const auto cube = [](double a, double b) { return (std::pow(b, 4) - std::pow(a, 4)) / (4 * (b - a)); };
+  const double n0 = 0.4 / cube(1e-3, 1.2e-3), n2 = 0.6 / cube(2e-3, 2.4e-3);
+  const double dv = std::cbrt((n0 * cube(1e-3, 1.2e-3) + n2 * cube(2e-3, 2.4e-3)) / (n0 + n2));
+  EXPECT_NEAR(m.diameter, dv, 1e-12);
+  Material smallest = m;
+  smallest.diameter = 1e-3;
+  EXPECT_DOUBLE_EQ(c.critical_time_step, critical_time_step(smallest.mass(), m.stiffness));
+  EXPECT_DOUBLE_EQ(c.particles.spacing, 1.1 * 2.4e-3);
+  ASSERT_EQ(c.particles.diameters.size(), 50u);
+  for (double d : c.particles.diameters) EXPECT_TRUE((d >= 1e-3 && d < 1.2e-3) || (d >= 2e-3 && d < 2.4e-3)) << d;
+  EXPECT_EQ(c.analysis.reference_diameter, m.diameter);
+}
+
+}  // namespace
+}  // namespace blendem

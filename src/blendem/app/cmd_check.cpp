@@ -1,4 +1,5 @@
 // `blendem check`: validates a case and prints what follows from it.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -35,6 +36,30 @@ void print_motion(const Body& body) {
   std::printf("  turns at %.4g rpm about (%.3g, %.3g, %.3g) through (%.4g, %.4g, %.4g) m, ramp %.3g s\n",
               body.motion.speed * 60 / (2 * kPi), body.motion.axis.x, body.motion.axis.y, body.motion.axis.z,
               body.motion.axis_point.x, body.motion.axis_point.y, body.motion.axis_point.z, body.motion.ramp_time);
+}
+
+// The size distribution asked for, and the beads drawn from it.
+void print_sizes(const Case& c) {
+  const SizeDistribution& s = c.size;
+  const double mm = 1e3;
+  if (s.kind == SizeKind::fixed) std::printf("sizes              one diameter, %.4g mm\n", s.diameter * mm);
+  if (s.kind == SizeKind::normal)
+    std::printf("sizes              normal by number: mean %.4g mm, std %.4g mm, cut at %.4g and %.4g mm\n",
+                s.mean * mm, s.std_dev * mm, s.min * mm, s.max * mm);
+  if (s.kind == SizeKind::lognormal)
+    std::printf("sizes              log-normal by number: median %.4g mm, σ_g %.4g, cut at %.4g and %.4g mm\n",
+                s.median * mm, s.geometric_std, s.min * mm, s.max * mm);
+  if (s.kind == SizeKind::sieve) {
+    std::printf("sizes              sieve classes by mass:");
+    for (std::size_t k = 0; k < s.sieve_mass_fractions.size(); ++k)
+      std::printf(" %.4g–%.4g mm %.3g%s", s.sieve_edges[k] * mm, s.sieve_edges[k + 1] * mm,
+                  s.sieve_mass_fractions[k], k + 1 < s.sieve_mass_fractions.size() ? "," : "\n");
+  }
+  const std::vector<double>& d = c.particles.diameters;
+  if (d.empty()) return;
+  const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
+  std::printf("  drawn            %zu beads of %.4g to %.4g mm, volume-mean d = %.4g mm (the analysis cells' d)\n",
+              d.size(), *lo * mm, *hi * mm, volume_mean_diameter(d) * mm);
 }
 
 void print_clearances(const std::vector<Clearance>& gaps, double original_d, double coarse_d) {
@@ -147,7 +172,9 @@ int check_command(const std::string& case_file) {
   }
   std::printf("particles          %zu of d = %.4g mm, ρ = %.4g kg/m³\n", c.particles.count, m.diameter * 1e3,
               m.density);
-  std::printf("particle mass      %.6g kg   (moment of inertia %.4g kg·m²)\n", mass, m.inertia());
+  if (c.sized) print_sizes(c);
+  std::printf("particle mass      %.6g kg   (moment of inertia %.4g kg·m²)%s\n", mass, m.inertia(),
+              c.sized ? " of the volume-mean bead" : "");
   std::printf("total mass         %.6g kg\n", mass * c.particles.count);
   const bool hertz = model.materials.contact_model == ContactModel::hertz_mindlin;
   if (hertz)
@@ -184,7 +211,8 @@ int check_command(const std::string& case_file) {
       100 * overlap_under(layers * mass * g) / m.diameter);
   std::printf("neighbor skin      %.4g mm, re-sort every %u rebuilds\n", model.neighbor.skin * 1e3,
               model.neighbor.resort_every);
-  if (c.coarse_grain == 1) print_clearances(c.mixer_clearances, m.diameter, m.diameter);
+  const double largest = c.sized ? c.size.largest() : m.diameter;
+  if (c.coarse_grain == 1) print_clearances(c.mixer_clearances, largest, largest);
   const MemoryEstimate memory = estimate_memory(c);
   const std::uint64_t machine = machine_memory_bytes();
   std::printf("memory             about %s at the peak (beads %s, cells %s, SDF grids %s); this machine has %s\n",

@@ -10,7 +10,8 @@ namespace blendem {
 
 State place_particles(const Model& model, const ParticleSpec& spec) {
   const double radius = 0.5 * model.materials.materials.at(0).diameter;
-  const double clearance = radius + spec.jitter;
+  if (!spec.diameters.empty() && spec.diameters.size() != spec.count)
+    throw std::invalid_argument("place_particles: a diameter for each bead, or none");
   LatticeSpec lattice{spec.region_min, spec.region_max, spec.spacing, spec.jitter, 0, spec.seed, spec.fcc};
   const std::uint64_t lattice_sites = lattice_site_count(lattice);
   if (lattice_sites > kMaxLatticeSites)
@@ -22,7 +23,8 @@ State place_particles(const Model& model, const ParticleSpec& spec) {
   std::vector<Vec3> sites;
   sites.reserve(spec.count);
   for_each_lattice_site(lattice, [&](Vec3 r) {
-    if (is_free(model, r, clearance)) sites.push_back(r);
+    const double r_next = spec.diameters.empty() ? radius : 0.5 * spec.diameters[sites.size()];
+    if (is_free(model, r, r_next + spec.jitter)) sites.push_back(r);
     return sites.size() < spec.count;
   });
   if (sites.size() < spec.count)
@@ -30,7 +32,7 @@ State place_particles(const Model& model, const ParticleSpec& spec) {
                              " particles fit in the placement region; enlarge particles.region_min/max "
                              "or reduce particles.spacing");
   State state;
-  add_particles(state.particles, model.materials, 0, sites);
+  add_particles(state.particles, model.materials, 0, sites, spec.diameters);
   for (Vec3& v : state.particles.velocity) v = spec.initial_velocity;
   return state;
 }

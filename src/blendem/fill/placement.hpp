@@ -2,6 +2,7 @@
 // Initial placement of a case's particles: a jittered lattice in a region,
 // keeping only the sites where a bead fits between the walls.
 #include <cstdint>
+#include <vector>
 
 #include "blendem/integrate/model.hpp"
 #include "blendem/integrate/state.hpp"
@@ -16,6 +17,9 @@ struct ParticleSpec {
   double jitter = 0;            // m, random displacement (default 0.05·d)
   std::uint64_t seed = 1;
   Vec3 initial_velocity;        // m/s
+  // Each bead's diameter, in the order the sites are filled (a size
+  // distribution, particles/size_distribution.hpp); empty: the material's.
+  std::vector<double> diameters;
 };
 
 // A placement region of more lattice sites than this is refused (at 1.1·d
@@ -24,7 +28,7 @@ struct ParticleSpec {
 // std::bad_alloc.
 inline constexpr std::uint64_t kMaxLatticeSites = 200'000'000;
 
-// Places spec.count beads of material 0. Throws std::runtime_error naming how
+// Places spec.count beads of material 0 (of spec.diameters when given). Throws std::runtime_error naming how
 // many fit when the region is too small.
 State place_particles(const Model& model, const ParticleSpec& spec);
 

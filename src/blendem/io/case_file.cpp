@@ -14,6 +14,7 @@
 #include "blendem/geometry/mesh_shapes.hpp"
 #include "blendem/io/cache_dir.hpp"
 #include "blendem/io/case_table.hpp"
+#include "blendem/io/case_sizes.hpp"
 #include "blendem/io/case_walls.hpp"
 #include "blendem/particles/coarse_grain.hpp"
 #include "blendem/walls/shape_builders.hpp"
@@ -202,11 +203,25 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
 
   Material material;
   if (auto t = root.subtable("material")) material = read_material(*t, model.materials);
+  // [particles.size], before the walls: their grids follow the largest and
+  // the smallest bead. The material's diameter becomes the distribution's
+  // volume-mean diameter (the analysis cells follow it).
+  if (auto pt = root.subtable("particles"))
+    if (auto st = pt->subtable("size")) {
+      c.size = read_size_distribution(*st);
+      c.sized = true;
+      if (auto mt = root.subtable("material"); mt && mt->has("diameter"))
+        mt->fail("diameter", "the beads' sizes are given in [particles.size]; give only one of the two");
+      material.diameter = expected_volume_mean_diameter(c.size);
+    }
   // Everything in the case describes the original beads; the model gets the
   // coarse ones. Lengths that describe the beads' arrangement (lattice
   // spacing, jitter, neighbor skin) scale with them.
   const double l = root.number("coarse_grain", 1, {1, 20, false, false});
   c.coarse_grain = l;
+  if (l != 1 && c.sized)
+    root.fail("coarse_grain", "the coarse-grain model takes beads of one size; with [particles.size] give "
+                              "coarse_grain = 1");
   if (l != 1 && model.materials.contact_model != ContactModel::linear)
     root.fail("coarse_grain", "the coarse-grain model is the linear law's (docs/COARSE_GRAIN.md); with "
                               "contact_law = \"hertz_mindlin\" give coarse_grain = 1");
@@ -214,6 +229,10 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   material = coarse_material(material, l);
   model.materials.materials = {material};
   const double d = material.diameter;
+  // The extremes of the beads' sizes (both d without a distribution).
+  const double d_min = c.sized ? c.size.smallest() : d, d_max = c.sized ? c.size.largest() : d;
+  Material smallest = material;
+  smallest.diameter = d_min;
 
   auto sim = root.subtable("simulation");
   double dt = 1e-5;
@@ -226,9 +245,9 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   }
   model.time_step = dt;
   const bool hertz = model.materials.contact_model == ContactModel::hertz_mindlin;
-  c.critical_time_step = hertz ? kRayleighFraction * rayleigh_time(0.5 * d, material.density, material.youngs_modulus,
-                                                                   material.poisson_ratio)
-                               : critical_time_step(material.mass(), material.stiffness);
+  c.critical_time_step = hertz ? kRayleighFraction * rayleigh_time(0.5 * d_min, material.density,
+                                                                   material.youngs_modulus, material.poisson_ratio)
+                               : critical_time_step(smallest.mass(), material.stiffness);
   if (dt > c.critical_time_step && !allow_large_dt) {
     std::ostringstream out;
     out.precision(3);
@@ -283,7 +302,8 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   walls.case_dir = std::filesystem::path(file).parent_path().string();
   walls.mesh_dir = options.mesh_dir;
   walls.cache_dir = options.cache_dir == "-" ? default_cache_dir() : options.cache_dir;
-  walls.radius = 0.5 * d;
+  walls.radius = 0.5 * d_max;
+  walls.smallest_radius = 0.5 * d_min;
   std::vector<PendingMesh> pending;
   if (auto t = root.subtable("mixer")) {
     c.mixer_clearances = ribbon_mixer_clearances(read_mixer(*t, walls, model, pending, c.body_meshes));
@@ -303,11 +323,16 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   if (!(p.region_max.x > p.region_min.x && p.region_max.y > p.region_min.y && p.region_max.z > p.region_min.z))
     pt->fail("region_max", "must exceed region_min in x, y and z");
   p.fcc = pt->choice("lattice", "cubic", {"cubic", "fcc"}) == "fcc";
-  p.spacing = l * pt->quantity("spacing", dim::length, 1.1 * d / l, positive());
-  if (p.spacing < d) pt->fail("spacing", "must be at least the particle diameter, or beads start overlapping");
-  p.jitter = l * pt->quantity("jitter", dim::length, 0.05 * d / l, non_negative());
-  if (2 * p.jitter > p.spacing - d) pt->fail("jitter", "must be below (spacing − diameter)/2, or beads may overlap");
+  const std::string largest = c.sized ? "the largest bead's diameter" : "the particle diameter";
+  p.spacing = l * pt->quantity("spacing", dim::length, 1.1 * d_max / l, positive());
+  if (p.spacing < d_max) pt->fail("spacing", "must be at least " + largest + ", or beads start overlapping");
+  p.jitter = l * pt->quantity("jitter", dim::length, 0.05 * d_max / l, non_negative());
+  if (2 * p.jitter > p.spacing - d_max)
+    pt->fail("jitter", "must be below (spacing − " + std::string(c.sized ? "largest " : "") +
+                           "diameter)/2, or beads may overlap");
   p.seed = static_cast<std::uint64_t>(pt->integer("seed", 1, 0, 1LL << 62));
+  pt->accept("size");  // read above
+  if (c.sized && c.size.kind != SizeKind::fixed) p.diameters = sample_diameters(c.size, p.count, p.seed);
   p.initial_velocity = pt->vector("initial_velocity", dim::velocity, {});
   const LatticeSpec lattice{p.region_min, p.region_max, p.spacing, p.jitter, 0, p.seed, p.fcc};
   if (const std::uint64_t sites = lattice_site_count(lattice); sites > kMaxLatticeSites)
@@ -351,6 +376,9 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
     if (t->has("bed")) {
       const std::string bed = t->text("bed", "");
       if (bed.empty()) t->fail("bed", "must name a snapshot file (.bin)");
+      if (c.sized && c.size.kind != SizeKind::fixed)
+        t->fail("bed", "a starting bed takes beads of one size; with a size distribution the case places and settles "
+                       "its own");
       const std::filesystem::path path(bed);
       c.fill_bed = path.is_absolute() ? path.string() : (std::filesystem::path(file).parent_path() / path).string();
     }
@@ -358,7 +386,7 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   }
 
   // Pad the domain so that beads at the walls are in interior cells.
-  const Vec3 pad{2 * d, 2 * d, 2 * d};
+  const Vec3 pad{2 * d_max, 2 * d_max, 2 * d_max};
   model.domain_min = domain.lo - pad;
   model.domain_max = domain.hi + pad;
   root.finish();

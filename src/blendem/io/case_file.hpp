@@ -10,6 +10,7 @@
 #include "blendem/geometry/ribbon_mixer.hpp"
 #include "blendem/geometry/triangle_mesh.hpp"
 #include "blendem/integrate/model.hpp"
+#include "blendem/particles/size_distribution.hpp"
 
 namespace blendem {
 
@@ -46,6 +47,10 @@ struct Case {
   std::string fill_bed;
   // [mixer]: the gaps a bead can be caught in (check compares them with the beads).
   std::vector<Clearance> mixer_clearances;
+  // [particles.size]: the beads' sizes (particles.diameters holds each bead's);
+  // without it every bead has the material's diameter.
+  SizeDistribution size;
+  bool sized = false;
 };
 
 struct CaseLoadOptions {

@@ -136,14 +136,19 @@ std::optional<Vec3> CaseTable::optional_vector(const std::string& key, Dimension
 }
 
 std::vector<double> CaseTable::numbers(const std::string& key, const std::vector<double>& fallback, Range range) {
+  if (!has(key)) return fallback;
+  return quantities(key, dim::none, range);
+}
+
+std::vector<double> CaseTable::quantities(const std::string& key, Dimension dimension, Range range) {
   const toml::node* n = node(key);
-  if (!n) return fallback;
+  if (!n) fail(key, "is required here");
   const toml::array* a = n->as_array();
   if (!a || a->empty()) fail(key, "expected a non-empty array of numbers");
   std::vector<double> out;
   for (std::size_t k = 0; k < a->size(); ++k) {
-    out.push_back(to_quantity(*a->get(k), key, dim::none));
-    check_range(key, out.back(), range, dim::none);
+    out.push_back(to_quantity(*a->get(k), key, dimension));
+    check_range(key, out.back(), range, dimension);
   }
   return out;
 }

@@ -40,6 +40,8 @@ class CaseTable {
   std::optional<Vec3> optional_vector(const std::string& key, Dimension dimension);
   // An array of plain numbers, each in range.
   std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback, Range range = {});
+  // An array of quantities of one dimension (each a number in SI or a string with a unit).
+  std::vector<double> quantities(const std::string& key, Dimension dimension, Range range = {});
   bool has(const std::string& key) const { return table_.contains(key); }
   // Whether the key holds exactly this string (a word such as "none" where a quantity may stand).
   bool holds_word(const std::string& key, const std::string& word) const {

@@ -28,7 +28,8 @@ unsigned add_grid_body(Model& model, const std::string& name, const TriangleMesh
 }
 
 void read_grid_settings(CaseTable& t, const WallContext& ctx, PendingMesh& p) {
-  p.spacing = t.quantity("sdf_spacing", dim::length, default_sdf_spacing(ctx.radius), positive());
+  const double spacing_radius = ctx.smallest_radius > 0 ? ctx.smallest_radius : ctx.radius;
+  p.spacing = t.quantity("sdf_spacing", dim::length, default_sdf_spacing(spacing_radius), positive());
   p.band = t.quantity("sdf_band", dim::length, ctx.radius + 2 * p.spacing, positive());
   if (p.band < ctx.radius + p.spacing)
     t.fail("sdf_band", "must reach at least one grid cell beyond the bead radius, or contacts are missed");

@@ -17,7 +17,8 @@ struct WallContext {
   std::string case_dir;   // relative mesh paths start here
   std::string mesh_dir;   // when set (a resumed run), meshes are read from here by file name
   std::string cache_dir;  // baked grids; empty: no cache
-  double radius = 0;      // m, the beads' radius: the grid defaults follow it
+  double radius = 0;      // m, the largest bead's radius: the grids' band reaches beyond it
+  double smallest_radius = 0;  // m, the smallest bead's: the grids' default spacing follows it (0: radius)
 };
 
 struct PendingMesh {

@@ -13,13 +13,20 @@ std::size_t add_particle(ParticleStore& store, const MaterialTable& materials, u
 
 void add_particles(ParticleStore& store, const MaterialTable& materials, unsigned type,
                    std::span<const Vec3> positions) {
-  const Material& m = materials.materials.at(type);
+  add_particles(store, materials, type, positions, {});
+}
+
+void add_particles(ParticleStore& store, const MaterialTable& materials, unsigned type,
+                   std::span<const Vec3> positions, std::span<const double> diameters) {
+  Material m = materials.materials.at(type);
+  const double own = m.diameter;
   const std::size_t first = store.size();
   store.resize(first + positions.size());
   for (std::size_t k = 0; k < positions.size(); ++k) {
     const std::size_t i = first + k;
     store.id[i] = static_cast<std::uint32_t>(i);
     store.type[i] = static_cast<std::uint16_t>(type);
+    m.diameter = diameters.empty() ? own : diameters[k];
     store.radius[i] = 0.5 * m.diameter;
     store.inv_mass[i] = 1.0 / m.mass();
     store.inv_inertia[i] = 1.0 / m.inertia();

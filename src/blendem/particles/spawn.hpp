@@ -14,5 +14,9 @@ std::size_t add_particle(ParticleStore& store, const MaterialTable& materials, u
 
 void add_particles(ParticleStore& store, const MaterialTable& materials, unsigned type,
                    std::span<const Vec3> positions);
+// The same with a diameter for each bead (its mass and inertia from the
+// material's density); an empty `diameters` gives the material's own.
+void add_particles(ParticleStore& store, const MaterialTable& materials, unsigned type,
+                   std::span<const Vec3> positions, std::span<const double> diameters);
 
 }  // namespace blendem
