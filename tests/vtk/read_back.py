@@ -94,6 +94,9 @@ for e in entries:
         check(np.abs(w - omega).max() < 1e-5 * max(1.0, np.abs(omega).max()), f"angular velocities match at t={t}")
         r = vtk_to_numpy(pd.GetArray("radius"))[order]
         check(np.abs(r - radius).max() < 1e-9, "radii match")
+        dia = vtk_to_numpy(pd.GetArray("diameter"))[order]
+        check(np.abs(dia - 2 * radius).max() < 1e-9, "diameters are twice the radii")
+        check((vtk_to_numpy(pd.GetArray("material")) == 0).all(), "every bead of material 0")
         for a, name in enumerate(("label_x", "label_y", "label_z")):
             lab = vtk_to_numpy(pd.GetArray(name))[order]
             check(np.array_equal(lab, (labels >> a) & 1), f"{name} equals labels.bin")

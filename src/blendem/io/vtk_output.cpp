@@ -121,6 +121,13 @@ void write_vtk_particles(const std::string& path, const ParticleStore& p, const 
   Array radius = make_array<float>("radius", "Float32", 1, n);
   for (std::size_t i = 0; i < n; ++i) data<float>(radius)[i] = static_cast<float>(p.radius[i]);
   point_data.push_back(std::move(radius));
+  // For colouring by size and by material in ParaView.
+  Array diameter = make_array<float>("diameter", "Float32", 1, n);
+  for (std::size_t i = 0; i < n; ++i) data<float>(diameter)[i] = static_cast<float>(2 * p.radius[i]);
+  point_data.push_back(std::move(diameter));
+  Array material = make_array<std::uint16_t>("material", "UInt16", 1, n);
+  std::memcpy(material.bytes.data(), p.type.data(), n * sizeof(std::uint16_t));
+  point_data.push_back(std::move(material));
   Array coords = vec3_array("Points", p.position);
   Array connectivity = make_array<std::int64_t>("connectivity", "Int64", 1, n);
   Array offsets = make_array<std::int64_t>("offsets", "Int64", 1, n);
