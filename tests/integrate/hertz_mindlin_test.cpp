@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "blendem/contact/damping.hpp"
@@ -176,6 +177,69 @@ TEST(HertzMindlin, ObliqueImpactSlidingThroughoutTakesMuTimesTheNormalImpulse) {
   // The spin about z: the floor's friction (−x) at the contact (−y) turns the bead negatively.
   EXPECT_NEAR(c.spin.z, -2.5 * mu * jn / R, 0.01 * 2.5 * mu * jn / R);
   EXPECT_NEAR(c.spin.x, 0.0, 1e-9);
+}
+
+// The sticking regime: an oblique impact whose contact sticks for most of its
+// time, against the same Hertz–Mindlin equations integrated here
+// independently (RK4, 20 000 steps a contact): overlap δ, the centre's
+// velocity, the spin ω_z and the tangential spring s, with the contact
+// point's slip v_x + ω_z·R. Where F_n nears zero, at the contact's ends, the
+// Coulomb limit still binds: there s is set back onto it after each step.
+struct Rebound {
+  double vx = 0, vy = 0, wz = 0;
+  double sliding_share = 0;  // of the contact's steps
+};
+Rebound mindlin_reference(double m, double R, double E, double G, double beta, double vn, double vt, double mu) {
+  const double I = 0.4 * m * R * R;
+  using Y = std::array<double, 5>;  // {δ, v_x, v_y, ω_z, s}; δ grows while v_y < 0
+  struct Forces { double fn, ft, st, gt, slip; };
+  const auto forces = [&](const Y& y) {
+    const double a = std::sqrt(R * std::max(y[0], 0.0));
+    const double sn = 2 * E * a, st = 8 * G * a, gt = beta * std::sqrt(st * m);
+    const double slip = y[1] + y[3] * R;
+    return Forces{2.0 / 3.0 * sn * y[0] - beta * std::sqrt(sn * m) * y[2], -st * y[4] - gt * slip, st, gt, slip};
+  };
+  const auto rate = [&](const Y& y) {
+    const Forces f = forces(y);
+    return Y{-y[2], f.ft / m, f.fn / m, R * f.ft / I, f.slip};
+  };
+  Y y{0, vt, -vn, 0, 0};
+  const double h = hertz_duration(m, R, E, vn) / 20000;
+  int steps = 0, sliding = 0;
+  for (; steps < 100000 && (steps == 0 || y[0] > 0); ++steps) {
+    const Y k1 = rate(y);
+    Y t;
+    for (int i = 0; i < 5; ++i) t[i] = y[i] + 0.5 * h * k1[i];
+    const Y k2 = rate(t);
+    for (int i = 0; i < 5; ++i) t[i] = y[i] + 0.5 * h * k2[i];
+    const Y k3 = rate(t);
+    for (int i = 0; i < 5; ++i) t[i] = y[i] + h * k3[i];
+    const Y k4 = rate(t);
+    for (int i = 0; i < 5; ++i) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    const Forces f = forces(y);
+    if (y[0] > 0 && std::fabs(f.ft) > mu * std::fabs(f.fn)) {
+      y[4] = -(std::copysign(mu * std::fabs(f.fn), f.ft) + f.gt * f.slip) / f.st;
+      ++sliding;
+    }
+  }
+  return {y[1], y[2], y[3], static_cast<double>(sliding) / steps};
+}
+
+TEST(HertzMindlin, ObliqueImpactThatSticksMatchesTheEquationsIntegratedIndependently) {
+  const double vn = 0.5, vt = 0.2, mu = 0.5, e = 0.6;
+  double m, R, E;
+  const Impact c = wall_impact(e, vn, false, vt, mu, m, R, E);
+  const double G = 1 / (2 * (2 - 0.3) * (1 + 0.3) / kLargeMaterialsE + 2 * (2 - 0.35) * (1 + 0.35) / 2e7);
+  const double beta = std::sqrt(5.0 / 6.0) * 2 * -std::log(e) / std::sqrt(std::log(e) * std::log(e) + M_PI * M_PI);
+  const Rebound ref = mindlin_reference(m, R, E, G, beta, vn, vt, mu);
+  ASSERT_LT(ref.sliding_share, 0.1);  // it sticks for most of the contact
+  // The contact gripped: it leaves with far less slip than it came with
+  // (sliding throughout would leave vt − 3.5·μ·J_n/m, here about 0.2 − 1.4 < 0).
+  std::printf("sticking: slip %.4g m/s in, %.4g out; v_x %.5g, ω_z %.5g (reference %.5g, %.5g), sliding share %.3f\n",
+              vt, ref.vx + ref.wz * R, c.velocity.x, c.spin.z, ref.vx, ref.wz, ref.sliding_share);
+  EXPECT_NEAR(c.velocity.y, ref.vy, 0.01 * std::fabs(ref.vy));
+  EXPECT_NEAR(c.velocity.x, ref.vx, 0.01 * std::fabs(ref.vx));
+  EXPECT_NEAR(c.spin.z, ref.wz, 0.01 * std::fabs(ref.wz));
 }
 
 }  // namespace
