@@ -36,7 +36,8 @@ container = true
 
 TEST(PolydisperseBed, PlacedWithItsSizesAndCarriedByTheBox) {
   Case c = load_case_text(kCase, "binary_bed.toml", {"", ""});
-  ASSERT_EQ(c.particles.diameters.size(), 1000u);
+  const std::vector<double> diameters = bead_diameters(c.particles);
+  ASSERT_EQ(diameters.size(), 1000u);
   State state = place_particles(c.model, c.particles);
   const ParticleStore& p = state.particles;
   ASSERT_EQ(p.size(), 1000u);
@@ -45,7 +46,7 @@ TEST(PolydisperseBed, PlacedWithItsSizesAndCarriedByTheBox) {
   const double density = c.model.materials.materials[0].density;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double d = 2 * p.radius[i];
-    EXPECT_DOUBLE_EQ(d, c.particles.diameters[i]);
+    EXPECT_DOUBLE_EQ(d, diameters[i]);
     EXPECT_NEAR(1 / p.inv_mass[i], density * M_PI * d * d * d / 6, 1e-12 / p.inv_mass[i]);
     small += d < 1.2e-3, large += d >= 2e-3;
     weight += 9.81 / p.inv_mass[i];

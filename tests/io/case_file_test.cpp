@@ -230,8 +230,9 @@ container = true
   smallest.diameter = 1e-3;
   EXPECT_DOUBLE_EQ(c.critical_time_step, critical_time_step(smallest.mass(), m.stiffness));
   EXPECT_DOUBLE_EQ(c.particles.spacing, 1.1 * 2.4e-3);
-  ASSERT_EQ(c.particles.diameters.size(), 50u);
-  for (double d : c.particles.diameters) EXPECT_TRUE((d >= 1e-3 && d < 1.2e-3) || (d >= 2e-3 && d < 2.4e-3)) << d;
+  const std::vector<double> diameters = bead_diameters(c.particles);
+  ASSERT_EQ(diameters.size(), 50u);
+  for (double d : diameters) EXPECT_TRUE((d >= 1e-3 && d < 1.2e-3) || (d >= 2e-3 && d < 2.4e-3)) << d;
   EXPECT_EQ(c.analysis.reference_diameter, m.diameter);
 }
 

@@ -55,7 +55,9 @@ void print_sizes(const Case& c) {
       std::printf(" %.4g–%.4g mm %.3g%s", s.sieve_edges[k] * mm, s.sieve_edges[k + 1] * mm,
                   s.sieve_mass_fractions[k], k + 1 < s.sieve_mass_fractions.size() ? "," : "\n");
   }
-  const std::vector<double>& d = c.particles.diameters;
+  // Drawn as placing them will (a million beads in a few tens of ms).
+  if (c.particles.count > 10'000'000) return;
+  const std::vector<double> d = bead_diameters(c.particles);
   if (d.empty()) return;
   const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
   std::printf("  drawn            %zu beads of %.4g to %.4g mm, volume-mean d = %.4g mm (the analysis cells' d)\n",

@@ -8,10 +8,14 @@
 
 namespace blendem {
 
+std::vector<double> bead_diameters(const ParticleSpec& spec) {
+  if (!spec.sized || spec.size.kind == SizeKind::fixed) return {};
+  return sample_diameters(spec.size, spec.count, spec.seed);
+}
+
 State place_particles(const Model& model, const ParticleSpec& spec) {
   const double radius = 0.5 * model.materials.materials.at(0).diameter;
-  if (!spec.diameters.empty() && spec.diameters.size() != spec.count)
-    throw std::invalid_argument("place_particles: a diameter for each bead, or none");
+  const std::vector<double> diameters = bead_diameters(spec);
   LatticeSpec lattice{spec.region_min, spec.region_max, spec.spacing, spec.jitter, 0, spec.seed, spec.fcc};
   const std::uint64_t lattice_sites = lattice_site_count(lattice);
   if (lattice_sites > kMaxLatticeSites)
@@ -23,7 +27,7 @@ State place_particles(const Model& model, const ParticleSpec& spec) {
   std::vector<Vec3> sites;
   sites.reserve(spec.count);
   for_each_lattice_site(lattice, [&](Vec3 r) {
-    const double r_next = spec.diameters.empty() ? radius : 0.5 * spec.diameters[sites.size()];
+    const double r_next = diameters.empty() ? radius : 0.5 * diameters[sites.size()];
     if (is_free(model, r, r_next + spec.jitter)) sites.push_back(r);
     return sites.size() < spec.count;
   });
@@ -32,7 +36,7 @@ State place_particles(const Model& model, const ParticleSpec& spec) {
                              " particles fit in the placement region; enlarge particles.region_min/max "
                              "or reduce particles.spacing");
   State state;
-  add_particles(state.particles, model.materials, 0, sites, spec.diameters);
+  add_particles(state.particles, model.materials, 0, sites, diameters);
   for (Vec3& v : state.particles.velocity) v = spec.initial_velocity;
   return state;
 }

@@ -6,6 +6,7 @@
 
 #include "blendem/integrate/model.hpp"
 #include "blendem/integrate/state.hpp"
+#include "blendem/particles/size_distribution.hpp"
 
 namespace blendem {
 
@@ -17,10 +18,15 @@ struct ParticleSpec {
   double jitter = 0;            // m, random displacement (default 0.05·d)
   std::uint64_t seed = 1;
   Vec3 initial_velocity;        // m/s
-  // Each bead's diameter, in the order the sites are filled (a size
-  // distribution, particles/size_distribution.hpp); empty: the material's.
-  std::vector<double> diameters;
+  // The beads' sizes (particles/size_distribution.hpp), drawn with `seed`
+  // when they are placed; without: the material's diameter.
+  bool sized = false;
+  SizeDistribution size;
 };
+
+// Each bead's diameter in the order the sites are filled (empty without a
+// distribution): drawn only here, so that checking a case never holds them.
+std::vector<double> bead_diameters(const ParticleSpec& spec);
 
 // A placement region of more lattice sites than this is refused (at 1.1·d
 // spacing, 10× the sites of the paper's mixer at d = 1.5 mm): a region of
@@ -28,7 +34,7 @@ struct ParticleSpec {
 // std::bad_alloc.
 inline constexpr std::uint64_t kMaxLatticeSites = 200'000'000;
 
-// Places spec.count beads of material 0 (of spec.diameters when given). Throws std::runtime_error naming how
+// Places spec.count beads of material 0 (of bead_diameters(spec)). Throws std::runtime_error naming how
 // many fit when the region is too small.
 State place_particles(const Model& model, const ParticleSpec& spec);
 

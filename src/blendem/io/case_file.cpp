@@ -332,7 +332,7 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
                            "diameter)/2, or beads may overlap");
   p.seed = static_cast<std::uint64_t>(pt->integer("seed", 1, 0, 1LL << 62));
   pt->accept("size");  // read above
-  if (c.sized && c.size.kind != SizeKind::fixed) p.diameters = sample_diameters(c.size, p.count, p.seed);
+  p.sized = c.sized, p.size = c.size;
   p.initial_velocity = pt->vector("initial_velocity", dim::velocity, {});
   const LatticeSpec lattice{p.region_min, p.region_max, p.spacing, p.jitter, 0, p.seed, p.fcc};
   if (const std::uint64_t sites = lattice_site_count(lattice); sites > kMaxLatticeSites)

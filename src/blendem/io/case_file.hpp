@@ -47,7 +47,7 @@ struct Case {
   std::string fill_bed;
   // [mixer]: the gaps a bead can be caught in (check compares them with the beads).
   std::vector<Clearance> mixer_clearances;
-  // [particles.size]: the beads' sizes (particles.diameters holds each bead's);
+  // [particles.size]: the beads' sizes (particles.size: drawn at placement);
   // without it every bead has the material's diameter.
   SizeDistribution size;
   bool sized = false;
