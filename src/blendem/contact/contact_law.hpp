@@ -73,66 +73,41 @@ BLENDEM_HD BLENDEM_FORCE_INLINE inline ContactCoefficients hertz_mindlin_coeffic
 }
 
 // The contact's force from its coefficients: overlap δ, unit normal n (from
-// the partner towards the particle), relative velocity g of the contact point.
-// Advances the tangential spring s (m, in: last step's; out: this step's) and
-// returns the signed normal magnitude fn and the tangential force ft. The
-// normal force is floored at `fn_floor` (0 with the clamp, −∞ without).
-// With kCohesion, `cohesion` (N, ≤ 0) is added to the normal force after the
-// floor, and so also lowers the Coulomb limit, as LIGGGHTS adds it.
-template <bool kCohesion = false>
-BLENDEM_HD BLENDEM_FORCE_INLINE inline void contact_force(const ContactCoefficients& c, double friction,
-                                                          double fn_floor, double overlap, double nx, double ny,
-                                                          double nz, double gx, double gy, double gz, double dt,
-                                                          double& sx, double& sy, double& sz, double& fn,
-                                                          double& ftx, double& fty, double& ftz,
-                                                          double cohesion = 0) {
-  const double vn = gx * nx + gy * ny + gz * nz;
-  const double vtx = gx - vn * nx, vty = gy - vn * ny, vtz = gz - vn * nz;
-  fn = c.kn * overlap - c.gn * vn;
-  fn = fn < fn_floor ? fn_floor : fn;
-  if constexpr (kCohesion) fn += cohesion;
+// the partner towards the particle), relative velocity g of the contact point,
+// the tangential spring s of the last step (m). Returns the signed normal
+// magnitude fn, the tangential force ft and the spring advanced to this step.
+// The normal force is floored at `fn_floor` (0 with the clamp, −∞ without).
+// With `add_cohesion`, `cohesion` (N, ≤ 0) is added to the normal force after
+// the floor, and so also lowers the Coulomb limit, as LIGGGHTS adds it (a
+// flag, not +0: F_n = −0 must stay −0 without cohesion, bit for bit).
+// Its body is contact_force_body.inc, which the SIMD pair loop includes.
+struct ContactForceParts {
+  double fn, ftx, fty, ftz;  // N
+  double sx, sy, sz;         // m, the spring after this step
+};
 
-  // Turn the spring into the current tangent plane, keeping its length, so that
-  // a contact that rolls round the particle does not lose or gain stored energy.
-  const double t0x = sx, t0y = sy, t0z = sz;
-  const double old_length2 = t0x * t0x + t0y * t0y + t0z * t0z;
-  const double tn = t0x * nx + t0y * ny + t0z * nz;
-  sx = t0x - tn * nx, sy = t0y - tn * ny, sz = t0z - tn * nz;
-  const double new_length2 = sx * sx + sy * sy + sz * sz;
-  const double root = std::sqrt(old_length2 / new_length2);
-  const double rescale = ((old_length2 > 0) & (new_length2 > 0)) ? root : 1.0;
-  sx = rescale * sx, sy = rescale * sy, sz = rescale * sz;
-  sx += dt * vtx, sy += dt * vty, sz += dt * vtz;
-
-  const double mk = -c.kt;
-  ftx = mk * sx - c.gt * vtx, fty = mk * sy - c.gt * vty, ftz = mk * sz - c.gt * vtz;
-  const double ft_limit = friction * std::fabs(fn);
-  const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-  // Sliding: keep the direction, cap the length, and reset the spring so that
-  // it agrees with the capped force (the slider of Eq. 4).
-  const bool sliding = ft2 > ft_limit * ft_limit;
-  const double cap = ft_limit / std::sqrt(ft2);
-  const double cx = cap * ftx, cy = cap * fty, cz = cap * ftz;
-  const double back = -1.0 / c.kt;
-  ftx = sliding ? cx : ftx, fty = sliding ? cy : fty, ftz = sliding ? cz : ftz;
-  sx = sliding ? back * (cx + c.gt * vtx) : sx;
-  sy = sliding ? back * (cy + c.gt * vty) : sy;
-  sz = sliding ? back * (cz + c.gt * vtz) : sz;
+BLENDEM_HD BLENDEM_FORCE_INLINE inline ContactForceParts contact_force(ContactCoefficients c, double friction,
+                                                                       double fn_floor, double overlap, double nx,
+                                                                       double ny, double nz, double gx, double gy,
+                                                                       double gz, double dt, double t0x, double t0y,
+                                                                       double t0z, bool add_cohesion = false,
+                                                                       double cohesion = 0) {
+#include "blendem/contact/contact_force_body.inc"
+  return {fn, ftx, fty, ftz, sx, sy, sz};
 }
 
 // The constant directional rolling torque on the particle: μ_r·R*·F_el
 // against the relative spin w = ω − ω_partner, its twist about n removed
 // (the partner takes the opposite). F_el = k_n·δ, the elastic normal force.
 // Zero while w is.
-BLENDEM_HD BLENDEM_FORCE_INLINE inline void constant_rolling_torque(double rolling_friction, double effective_radius,
+BLENDEM_HD BLENDEM_FORCE_INLINE inline Vec3 constant_rolling_torque(double rolling_friction, double effective_radius,
                                                                     double elastic_normal, double nx, double ny,
-                                                                    double nz, double wx, double wy, double wz,
-                                                                    double& mx, double& my, double& mz) {
+                                                                    double nz, double wx, double wy, double wz) {
   const double w2 = wx * wx + wy * wy + wz * wz;
   const double scale = w2 > 0 ? -rolling_friction * effective_radius * elastic_normal / std::sqrt(w2) : 0.0;
   const double rx = scale * wx, ry = scale * wy, rz = scale * wz;
   const double along = rx * nx + ry * ny + rz * nz;
-  mx = rx - along * nx, my = ry - along * ny, mz = rz - along * nz;
+  return {rx - along * nx, ry - along * ny, rz - along * nz};
 }
 
 // The simplified JKR's areas, m²: where two spheres at centre distance r cross,
@@ -176,22 +151,20 @@ BLENDEM_HD BLENDEM_FORCE_INLINE inline ContactCoefficients coefficients_of(const
 BLENDEM_HD inline ContactForce evaluate_contact(const ContactLaw& law, const ContactGeometry& g, double dt,
                                                 Vec3& tangential_disp) {
   const Vec3 n = g.normal, v = g.relative_velocity;
-  double fn, ftx, fty, ftz;
   const ContactCoefficients c = coefficients_of(law, g);
   const double floor = law.clamp_normal ? 0.0 : -INFINITY;
   Vec3& s = tangential_disp;
-  if (law.cohesion != CohesionModel::none)
-    contact_force<true>(c, law.friction, floor, g.overlap, n.x, n.y, n.z, v.x, v.y, v.z, dt, s.x, s.y, s.z, fn, ftx,
-                        fty, ftz, -law.cohesion_energy_density * g.cohesion_area);
-  else
-    contact_force(c, law.friction, floor, g.overlap, n.x, n.y, n.z, v.x, v.y, v.z, dt, s.x, s.y, s.z, fn, ftx, fty,
-                  ftz);
-  const Vec3 ft{ftx, fty, ftz};
+  const bool cohesive = law.cohesion != CohesionModel::none;
+  const ContactForceParts f =
+      contact_force(c, law.friction, floor, g.overlap, n.x, n.y, n.z, v.x, v.y, v.z, dt, s.x, s.y, s.z, cohesive,
+                    cohesive ? -law.cohesion_energy_density * g.cohesion_area : 0.0);
+  s = {f.sx, f.sy, f.sz};
+  const Vec3 ft{f.ftx, f.fty, f.ftz};
+  const double fn = f.fn;
   ContactForce out{fn * n + ft, ft, fn, {}};
   if (law.rolling == RollingModel::constant)
-    constant_rolling_torque(law.rolling_friction, g.effective_radius, c.kn * g.overlap, n.x, n.y, n.z, g.relative_spin.x,
-                            g.relative_spin.y, g.relative_spin.z, out.rolling_torque.x, out.rolling_torque.y,
-                            out.rolling_torque.z);
+    out.rolling_torque = constant_rolling_torque(law.rolling_friction, g.effective_radius, c.kn * g.overlap, n.x, n.y,
+                                                 n.z, g.relative_spin.x, g.relative_spin.y, g.relative_spin.z);
   return out;
 }
 

@@ -183,15 +183,19 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
             kParticleMass ? 0.5 * (1.0 / mi_[l] + 1.0 / inv_mass[j]) : 1.0 / (mi_[l] + inv_mass[j]);
         coefficients = linear_coefficients(k_n, law_beta[law] * std::sqrt(m_eff * k_n));
       }
-      double sx = spring[l], sy = spring[L + l], sz = spring[2 * L + l];
-      double fn, ftx, fty, ftz;
       const double cohesion = kCohesion ? -law_kc[law] * sjkr_pair_area(dist, Ri, Rj) : 0.0;
-      contact_force<kCohesion>(coefficients, law_mu[law], fn_floor, overlap, nx, ny, nz, gx, gy, gz, dt, sx, sy, sz,
-                               fn, ftx, fty, ftz, cohesion);
-      double mrx = 0, mry = 0, mrz = 0;  // the rolling couple on the row (the partner takes −)
-      if constexpr (kRolling)
-        constant_rolling_torque(law_mur[law], Ri * Rj / reach, coefficients.kn * overlap, nx, ny, nz, wix - wjx,
-                                wiy - wjy, wiz - wjz, mrx, mry, mrz);
+      // contact_force, its body in line (contact_force_body.inc says why).
+      const ContactCoefficients c = coefficients;
+      const double friction = law_mu[law];
+      const double t0x = spring[l], t0y = spring[L + l], t0z = spring[2 * L + l];
+      constexpr bool add_cohesion = kCohesion;
+#include "blendem/contact/contact_force_body.inc"
+
+      // The rolling couple on the row (the partner takes −).
+      const Vec3 couple = kRolling ? constant_rolling_torque(law_mur[law], Ri * Rj / reach, coefficients.kn * overlap,
+                                                             nx, ny, nz, wix - wjx, wiy - wjy, wiz - wjz)
+                                   : Vec3{};
+      const double mrx = couple.x, mry = couple.y, mrz = couple.z;
 
       // A pair apart keeps a zero spring and adds +0, which changes no sum
       // that starts at +0. Masks rather than selects: GCC turns this many
@@ -314,21 +318,37 @@ __attribute__((always_inline)) inline void dispatch_rows(const PairSliceIn& in, 
   }
 }
 
+// One function (with its clones) for each law and its extras: GCC vectorises
+// a handful of inlined loop bodies in one function, not forty (all forty in
+// one function once left the linear law's loop scalar, 3× slower).
+#define BLENDEM_LAW_ENTRY(name, hertz, rolling, cohesion)                              \
+  BLENDEM_SIMD_CLONES void name(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) { \
+    dispatch_rows<hertz, rolling, cohesion>(in, slice, out);                           \
+  }
+BLENDEM_LAW_ENTRY(linear_rows, false, false, false)
+BLENDEM_LAW_ENTRY(linear_rolling_rows, false, true, false)
+BLENDEM_LAW_ENTRY(linear_cohesion_rows, false, false, true)
+BLENDEM_LAW_ENTRY(linear_rolling_cohesion_rows, false, true, true)
+BLENDEM_LAW_ENTRY(hertz_rows, true, false, false)
+BLENDEM_LAW_ENTRY(hertz_rolling_rows, true, true, false)
+BLENDEM_LAW_ENTRY(hertz_cohesion_rows, true, false, true)
+BLENDEM_LAW_ENTRY(hertz_rolling_cohesion_rows, true, true, true)
+#undef BLENDEM_LAW_ENTRY
+
 }  // namespace
 
-BLENDEM_SIMD_CLONES
 void evaluate_pair_slice(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) {
   const int extras = (in.rolling ? 1 : 0) + (in.cohesion ? 2 : 0);
   if (in.hertz_mindlin) {
-    if (extras == 0) return dispatch_rows<true, false, false>(in, slice, out);
-    if (extras == 1) return dispatch_rows<true, true, false>(in, slice, out);
-    if (extras == 2) return dispatch_rows<true, false, true>(in, slice, out);
-    return dispatch_rows<true, true, true>(in, slice, out);
+    if (extras == 0) return hertz_rows(in, slice, out);
+    if (extras == 1) return hertz_rolling_rows(in, slice, out);
+    if (extras == 2) return hertz_cohesion_rows(in, slice, out);
+    return hertz_rolling_cohesion_rows(in, slice, out);
   }
-  if (extras == 0) return dispatch_rows<false, false, false>(in, slice, out);
-  if (extras == 1) return dispatch_rows<false, true, false>(in, slice, out);
-  if (extras == 2) return dispatch_rows<false, false, true>(in, slice, out);
-  dispatch_rows<false, true, true>(in, slice, out);
+  if (extras == 0) return linear_rows(in, slice, out);
+  if (extras == 1) return linear_rolling_rows(in, slice, out);
+  if (extras == 2) return linear_cohesion_rows(in, slice, out);
+  linear_rolling_cohesion_rows(in, slice, out);
 }
 
 }  // namespace blendem
