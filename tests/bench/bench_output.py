@@ -45,6 +45,16 @@ hertz = subprocess.run([exe, "bench", "-n", "2000", "-s", "3", "-t", "1", "--cac
                         "--law", "hertz_mindlin+rolling"], capture_output=True, text=True)
 if hertz.returncode != 0 or "particle-steps/s" not in hertz.stdout or "Hertz–Mindlin" not in hertz.stderr:
     failures.append(f"--law hertz_mindlin+rolling: exit {hertz.returncode}, {hertz.stderr.strip()}")
+# The bidisperse bed (1.5 and 3 mm, settled once and cached): two sizes in it.
+bi = subprocess.run([exe, "bench", "-n", "2000", "-s", "3", "-t", "1", "--cache", os.path.join(work, "cache"),
+                     "--bidisperse", "--json", os.path.join(work, "bi.json")], capture_output=True, text=True)
+if bi.returncode != 0 or "particle-steps/s" not in bi.stdout:
+    failures.append(f"--bidisperse: exit {bi.returncode}, {bi.stderr.strip()}")
+if not any(n.startswith("bed_1to2_2000") for n in os.listdir(os.path.join(work, "cache"))):
+    failures.append("--bidisperse: no settled bed cached")
+mixer_bi = subprocess.run([exe, "bench", "--case", "mixer", "--bidisperse"], capture_output=True, text=True)
+if mixer_bi.returncode != 2 or "bidisperse" not in mixer_bi.stderr:
+    failures.append(f"--case mixer --bidisperse: exit {mixer_bi.returncode}, {mixer_bi.stderr.strip()}")
 wrong = subprocess.run([exe, "bench", "--law", "jkr"], capture_output=True, text=True)
 if wrong.returncode == 0:
     failures.append("--law jkr accepted")

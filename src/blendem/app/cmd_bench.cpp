@@ -101,7 +101,7 @@ int bench_command(const BenchOptions& options) {
       bed.model = std::move(m.model);
       bed.state = std::move(m.state);
     } else {
-      bed = reference_bed(particles, cache, log_line);
+      bed = reference_bed(particles, cache, log_line, options.bidisperse);
     }
   } catch (const InputError& e) {
     std::fprintf(stderr, "blendem: error: %s\n", e.what());
@@ -109,6 +109,10 @@ int bench_command(const BenchOptions& options) {
   }
   Model& model = bed.model;
   State& state = bed.state;
+  if (options.bidisperse && (mixer || !options.from_run.empty())) {
+    std::fprintf(stderr, "blendem: error: bench: --bidisperse is a bed of the built-in box, not of the mixer or a run\n");
+    return kExitBadInput;
+  }
   if (options.law != "linear") {
     if (!options.from_run.empty()) {
       std::fprintf(stderr, "blendem: error: bench: --law is for the built-in beds; a run folder has its case's law\n");

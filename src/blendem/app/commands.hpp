@@ -33,6 +33,7 @@ struct BenchOptions {
   // The contact law of the bed or mixer: "linear" (Table 1), "hertz_mindlin"
   // or "hertz_mindlin+rolling" (E = 5 MPa, ν = 0.3, μ_r = 0.1: the same beads).
   std::string law = "linear";
+  bool bidisperse = false;  // the bed of 1.5 and 3 mm beads (equal volumes, 8:1 by count)
 };
 int bench_command(const BenchOptions& options);
 

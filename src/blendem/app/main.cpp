@@ -80,6 +80,9 @@ int main(int argc, char** argv) {
                         "the contact law: linear (Table 1, default), hertz_mindlin or hertz_mindlin+rolling (E = 5 MPa,\n"
                         "ν = 0.3, unclamped; with the constant rolling torque, μ_r = 0.1), on the same settled beds")
       ->check(CLI::IsMember({"linear", "hertz_mindlin", "hertz_mindlin+rolling"}));
+  bench_cmd->add_flag("--bidisperse", bench.bidisperse,
+                      "the bed of Table 1 beads and beads of twice their diameter (equal volumes: eight small to one\n"
+                      "large), mixed at random, settled once (cached)");
   bench_cmd->add_option("--cache", bench.cache_dir,
                         "folder for the settled beds (default: $BLENDEM_CACHE or ~/.cache/blendem)");
 

@@ -24,11 +24,15 @@ bool read_settled(const std::string& cache, ParticleStore& particles);
 void keep_settled(const std::string& cache_dir, const std::string& cache, State& state);
 
 // The model for about `particles` beads (the box side is chosen for the count).
-ReferenceBed reference_bed_unsettled(std::size_t particles);
+// `bidisperse`: Table 1 beads and beads of twice their diameter, eight small
+// to one large by count (equal volumes), mixed at random on a lattice for the
+// large ones.
+ReferenceBed reference_bed_unsettled(std::size_t particles, bool bidisperse = false);
 
 // The settled bed, from `cache_dir` when a settled copy is there, else settled
 // now (with restitution 0.3 to come to rest sooner) and stored there.
 // `log` receives one line per stage.
-ReferenceBed reference_bed(std::size_t particles, const std::string& cache_dir, void (*log)(const std::string&));
+ReferenceBed reference_bed(std::size_t particles, const std::string& cache_dir, void (*log)(const std::string&),
+                           bool bidisperse = false);
 
 }  // namespace blendem
