@@ -106,9 +106,6 @@ void print_linear_contacts(const Case& c) {
               c.critical_time_step, model.time_step / c.critical_time_step);
 }
 
-// Hertz's elastic impact at speed v: its duration 2.868·(m*²/(R*·E*²·v))^(1/5), s.
-double hertz_duration(double m, double R, double E, double v) { return 2.868 * std::pow(m * m / (R * E * E * v), 0.2); }
-
 void print_hertz_contacts(const Case& c) {
   const Model& model = c.model;
   const Material& m = model.materials.materials[0];
@@ -121,14 +118,14 @@ void print_hertz_contacts(const Case& c) {
               pp.effective_modulus * 1e-6, pp.effective_shear_modulus * 1e-6, 0.5 * R * 1e3, 0.5 * mass,
               m.restitution, m.friction);
   std::printf("  contact time     %.4g s at 0.1 m/s, %.4g s at 1 m/s (elastic Hertz impact)\n",
-              hertz_duration(0.5 * mass, 0.5 * R, pp.effective_modulus, 0.1),
-              hertz_duration(0.5 * mass, 0.5 * R, pp.effective_modulus, 1.0));
+              hertz_contact_duration(0.5 * mass, 0.5 * R, pp.effective_modulus, 0.1),
+              hertz_contact_duration(0.5 * mass, 0.5 * R, pp.effective_modulus, 1.0));
   for (std::size_t b = 0; b < model.bodies.size(); ++b) {
     const Body& body = model.bodies[b];
     const ContactLaw& w = model.wall(static_cast<unsigned>(b), 0);
     std::printf("particle–wall '%s'  E* = %.4g MPa, e = %.3g, μ = %.3g, contact time %.4g s at 1 m/s\n",
                 body.name.c_str(), w.effective_modulus * 1e-6, body.restitution, body.friction,
-                hertz_duration(mass, R, w.effective_modulus, 1.0));
+                hertz_contact_duration(mass, R, w.effective_modulus, 1.0));
     print_motion(body);
   }
   const double tr = rayleigh_time(R, m.density, m.youngs_modulus, m.poisson_ratio);

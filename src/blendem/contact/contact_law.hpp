@@ -9,7 +9,8 @@
 //  - `contact_force`, the spring–dashpot with its tangential spring turned into
 //    the tangent plane and a Coulomb slider, the same for both laws.
 // Both take plain numbers and use selects, not branches, so that a SIMD loop
-// inlines them lane by lane with the same rounding as the scalar call.
+// runs them lane by lane with the same rounding as the scalar call (the loop
+// includes contact_force's body, contact_force_body.inc, rather than call it).
 #include <cmath>
 #include <cstdint>
 

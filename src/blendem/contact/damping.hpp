@@ -41,6 +41,12 @@ inline double rayleigh_time(double radius, double density, double youngs_modulus
   return kPi * radius * std::sqrt(density / shear_modulus) / (0.1631 * poisson_ratio + 0.8766);
 }
 
+// The duration of Hertz's elastic impact at approach speed v, of effective
+// mass m*, radius R* and modulus E*: 2.868·(m*²/(R*·E*²·v))^(1/5), s.
+inline double hertz_contact_duration(double mass, double radius, double modulus, double speed) {
+  return 2.868 * std::pow(mass * mass / (radius * modulus * modulus * speed), 0.2);
+}
+
 // Hertz–Mindlin's time-step criterion: this fraction of the Rayleigh time
 // (the 20% that EDEM and the LIGGGHTS documentation give as the safe end).
 inline constexpr double kRayleighFraction = 0.2;

@@ -63,13 +63,11 @@ BLENDEM_HD inline PairContact pair_contact_of(std::uint32_t i, std::uint32_t j, 
   g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -Ri * n)) -
                         (p.velocity[j] + cross(p.angular_velocity[j], Rj * n));
   const ContactLaw& law = pair_law[p.type[i] * type_count + p.type[j]];
-  if (law.model == ContactModel::hertz_mindlin || law.rolling != RollingModel::none) {
-    g.effective_radius = Ri * Rj / reach;
+  const bool hertz = law.model == ContactModel::hertz_mindlin, rolling = law.rolling != RollingModel::none;
+  if (hertz || rolling) g.effective_radius = Ri * Rj / reach;
+  if (rolling) g.relative_spin = p.angular_velocity[i] - p.angular_velocity[j];
+  if (hertz)  // the law's own γ, from m* (no η)
     g.effective_mass = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
-    g.relative_spin = p.angular_velocity[i] - p.angular_velocity[j];
-  }
-  if (law.model == ContactModel::hertz_mindlin)
-    g.damping = 0;  // the law's own γ, from m*
   else if (nominal_masses)
     g.damping = law.nominal_damping;
   else
@@ -83,7 +81,7 @@ BLENDEM_HD inline PairContact pair_contact_of(std::uint32_t i, std::uint32_t j, 
   out.force = f.force;
   out.torque = cross(-Ri * n, f.tangential);
   out.partner_torque = -cross(Rj * n, f.tangential);
-  if (law.rolling != RollingModel::none) out.torque += f.rolling_torque, out.partner_torque -= f.rolling_torque;
+  if (rolling) out.torque += f.rolling_torque, out.partner_torque -= f.rolling_torque;
   out.overlap_fraction = g.overlap / (2.0 * (Ri < Rj ? Ri : Rj));
   return out;
 }
@@ -125,11 +123,13 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
     g.normal = n;
     g.overlap = R - d;
     g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -R * n)) - wall_velocity;
-    g.damping = nominal_masses ? law.nominal_damping : damping_coefficient(law, 1.0 / p.inv_mass[i]);
-    if (law.model == ContactModel::hertz_mindlin || law.rolling != RollingModel::none) {
-      g.effective_radius = R, g.effective_mass = 1.0 / p.inv_mass[i];
+    if (law.model == ContactModel::hertz_mindlin)  // the law's own γ, from m* (no η)
+      g.effective_mass = 1.0 / p.inv_mass[i];
+    else
+      g.damping = nominal_masses ? law.nominal_damping : damping_coefficient(law, 1.0 / p.inv_mass[i]);
+    g.effective_radius = R;
+    if (law.rolling != RollingModel::none)
       g.relative_spin = moving ? p.angular_velocity[i] - pose.angular_velocity : p.angular_velocity[i];
-    }
     if (law.cohesion != CohesionModel::none) g.cohesion_area = sjkr_wall_area(R, d);
     Vec3* slot = wall_spring_for(slots, static_cast<std::int16_t>(s));
     Vec3 scratch;

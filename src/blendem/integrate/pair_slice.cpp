@@ -171,29 +171,29 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       const double gx = uix - ujx, gy = uiy - ujy, gz = uiz - ujz;
 
       const std::int32_t law = kOneType ? 0 : static_cast<std::int32_t>(type[i] * types + type[j]);
-      ContactCoefficients coefficients;
+      const double r_eff = kHertz || kRolling ? Ri * Rj / reach : 0.0;  // R*
+      ContactCoefficients c;
       if constexpr (kHertz) {
-        coefficients = hertz_mindlin_coefficients(law_E[law], law_G[law], law_beta[law], Ri * Rj / reach,
-                                                  1.0 / (mi_[l] + inv_mass[j]), overlap);
+        c = hertz_mindlin_coefficients(law_E[law], law_G[law], law_beta[law], r_eff, 1.0 / (mi_[l] + inv_mass[j]),
+                                       overlap);
       } else if constexpr (kNominal) {
-        coefficients = linear_coefficients(law_k[law], law_eta[law]);
+        c = linear_coefficients(law_k[law], law_eta[law]);
       } else {
         const double k_n = law_k[law];
         const double m_eff =
             kParticleMass ? 0.5 * (1.0 / mi_[l] + 1.0 / inv_mass[j]) : 1.0 / (mi_[l] + inv_mass[j]);
-        coefficients = linear_coefficients(k_n, law_beta[law] * std::sqrt(m_eff * k_n));
+        c = linear_coefficients(k_n, law_beta[law] * std::sqrt(m_eff * k_n));
       }
       const double cohesion = kCohesion ? -law_kc[law] * sjkr_pair_area(dist, Ri, Rj) : 0.0;
       // contact_force, its body in line (contact_force_body.inc says why).
-      const ContactCoefficients c = coefficients;
       const double friction = law_mu[law];
       const double t0x = spring[l], t0y = spring[L + l], t0z = spring[2 * L + l];
       constexpr bool add_cohesion = kCohesion;
 #include "blendem/contact/contact_force_body.inc"
 
       // The rolling couple on the row (the partner takes −).
-      const Vec3 couple = kRolling ? constant_rolling_torque(law_mur[law], Ri * Rj / reach, coefficients.kn * overlap,
-                                                             nx, ny, nz, wix - wjx, wiy - wjy, wiz - wjz)
+      const Vec3 couple = kRolling ? constant_rolling_torque(law_mur[law], r_eff, c.kn * overlap, nx, ny, nz,
+                                                             wix - wjx, wiy - wjy, wiz - wjz)
                                    : Vec3{};
       const double mrx = couple.x, mry = couple.y, mrz = couple.z;
 
