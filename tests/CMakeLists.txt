@@ -42,6 +42,11 @@ add_test(NAME report_page
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/report_page.py $<TARGET_FILE:blendem>
                  ${CMAKE_CURRENT_BINARY_DIR}/report-work)
 
+# A mixture of two groups end to end: mixing.csv's components, typed snapshots, the report.
+add_test(NAME mixture_run
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mixture/mixture_run.py $<TARGET_FILE:blendem>
+                 ${CMAKE_CURRENT_BINARY_DIR}/mixture-work)
+
 # `blendem study` end to end: a tiny matrix run, skipped and resumed.
 add_test(NAME study_runner
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study/study_runner.py $<TARGET_FILE:blendem>
@@ -97,6 +102,6 @@ foreach(target case_parser checkpoint mesh_reader sdf_file)
   list(APPEND BLENDEM_SCRIPT_TESTS fuzz_replay_${target})
 endforeach()
 
-set_tests_properties(vtk_read_back report_page study_runner slurm_study coarse_grain_equivalence bench_output
+set_tests_properties(vtk_read_back report_page mixture_run study_runner slurm_study coarse_grain_equivalence bench_output
                      regression_fixed_case layering layering_checker ${BLENDEM_SCRIPT_TESTS}
                      PROPERTIES ENVIRONMENT "${BLENDEM_TEST_ENVIRONMENT}")

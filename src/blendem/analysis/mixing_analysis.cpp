@@ -1,5 +1,7 @@
 #include "blendem/analysis/mixing_analysis.hpp"
 
+#include "blendem/analysis/component_mixing.hpp"
+
 #include <algorithm>
 
 #include "blendem/core/constants.hpp"
@@ -12,7 +14,7 @@ std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const
   const ParticleStore& p = state.particles;
   Vec3 lo, hi;
   container_box(model, lo, hi);
-  const double d = model.materials.materials.at(0).diameter;
+  const double d = settings.bead_diameter > 0 ? settings.bead_diameter : model.materials.materials.at(0).diameter;
   const std::size_t n = p.size();
   // Each bead's three labels (bit a: above the median plane along a), by
   // array index. Plain pointers: a byte store may alias anything, and through
@@ -61,6 +63,15 @@ std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const
     n_b0 += bits[i] & 1, n_b1 += (bits[i] >> 1) & 1, n_b2 += (bits[i] >> 2) & 1;
   const std::uint64_t n_b[3] = {n_b0, n_b1, n_b2};
   for (int a = 0; a < 3; ++a) y[a] = n ? static_cast<double>(n_b[a]) / n : 0;
+  // Each component's vertical segregation, along −gravity (y without gravity).
+  std::vector<double> segregation(settings.components.size(), NAN);
+  if (!settings.components.empty()) {
+    const double g = norm(model.gravity);
+    const Vec3 up = g > 0 ? (-1.0 / g) * model.gravity : Vec3{0, 1, 0};
+    std::vector<double> height(n);
+    for (std::size_t i = 0; i < n; ++i) height[i] = dot(p.position[i], up);
+    for (std::size_t k = 0; k < segregation.size(); ++k) segregation[k] = vertical_segregation(height, p.type, k);
+  }
   std::vector<MixingRow> rows_out;
   for (double ratio : settings.ratios) {
     const double side = cell_side_from_ratio(ratio, settings.reference_diameter > 0 ? settings.reference_diameter : d);
@@ -76,6 +87,13 @@ std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const
       rows_out.push_back(r);
     }
     rows_out.push_back(mean);
+    if (!settings.components.empty()) {
+      const ComponentCells cells =
+          count_component_cells(p.position, p.radius, p.type, settings.components.size(), sampling);
+      for (std::size_t k = 0; k < settings.components.size(); ++k)
+        rows_out.push_back({-1, ratio, sampling.side, component_indices(cells, k, sampling), NAN,
+                            static_cast<int>(k), segregation[k]});
+    }
   }
   return rows_out;
 }

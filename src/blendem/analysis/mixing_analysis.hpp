@@ -1,6 +1,8 @@
 #pragma once
 // The mixing indices of a running bed, per classification axis (the labels of
 // t = 0) and per sampling-cell ratio, plus their mean over the three axes.
+#include <cmath>
+#include <string>
 #include <vector>
 
 #include "blendem/analysis/mixing_index.hpp"
@@ -20,14 +22,22 @@ struct AnalysisSettings {
   // The diameter the ratios refer to: the original beads' under coarse
   // graining, so that a cell is the same volume at any scale factor; 0: the beads'.
   double reference_diameter = 0;
+  // The beads' (volume-mean) diameter the close-packed count of a cell
+  // follows; 0: the first material's.
+  double bead_diameter = 0;
+  // The mixture's components, by type (the [[particles]] groups' names):
+  // each gets rows of its own (component_mixing.hpp); empty: none.
+  std::vector<std::string> components;
   SurfaceSettings surface;
 };
 
 struct MixingRow {
-  int axis = 0;  // 0, 1, 2 for x, y, z; 3 for the mean of the three (Lacey only)
+  int axis = 0;  // 0, 1, 2 for x, y, z; 3 for the mean of the three (Lacey only); −1: a component's
   double ratio = 0, side = 0;
   CellIndices cells;
   double unlike_contacts = 0;
+  int component = -1;        // the type whose beads are labelled (axis −1)
+  double segregation = NAN;  // the component's vertical segregation index
 };
 
 std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const BedLabels& labels,

@@ -91,7 +91,12 @@ CellIndices indices_from_counts(const CellCounts& counts, int a, const CellSampl
     beads += count[c];
     ++r.cells_kept;
   }
-  if (r.cells_kept < 2) return r;
+  finish_indices(r, sum_sq, beads);
+  return r;
+}
+
+void finish_indices(CellIndices& r, double sum_sq, double beads) {
+  if (r.cells_kept < 2) return;
   const double n = static_cast<double>(r.cells_kept);
   r.sigma2 = sum_sq / n;
   r.sigma0_2 = r.y * (1 - r.y);
@@ -106,7 +111,6 @@ CellIndices indices_from_counts(const CellCounts& counts, int a, const CellSampl
                           ? (std::log(r.sigma0_2) - std::log(r.sigma2)) / (std::log(r.sigma0_2) - std::log(r.sigmar_2))
                           : NAN;  // no variance between cells: undefined
   r.rsd = std::sqrt(r.sigma2) / r.y;
-  return r;
 }
 
 CellIndices cell_indices(const std::vector<Vec3>& positions, const std::vector<bool>& is_b, const CellSampling& s) {

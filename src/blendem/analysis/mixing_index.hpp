@@ -56,6 +56,11 @@ CellCounts count_cells(const std::vector<Vec3>& positions, const std::vector<std
 // The indices of labelling a from those counts.
 CellIndices indices_from_counts(const CellCounts& counts, int a, const CellSampling& s);
 
+// The indices from the kept cells' statistics: r.y (the overall share) and
+// r.cells_kept set, `sum_sq` = Σ (y_i − y)² and `beads` their beads in all.
+// Leaves them NaN below two cells.
+void finish_indices(CellIndices& r, double sum_sq, double beads);
+
 // The share of unlike pairs among the contacts, divided by its value for
 // random labels, 2·y·(1 − y): near 0 for separated halves (only the interface
 // touches), 1 for a random mix. `pairs` lists contacts as array-index pairs.

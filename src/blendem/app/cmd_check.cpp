@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "blendem/app/check_groups.hpp"
 #include "blendem/app/commands.hpp"
 #include "blendem/app/memory_estimate.hpp"
 #include "blendem/contact/damping.hpp"
@@ -133,6 +134,28 @@ void print_hertz_contacts(const Case& c) {
               model.time_step, tr, c.critical_time_step, model.time_step / c.critical_time_step);
 }
 
+void print_one_material(const Case& c) {
+  const Model& model = c.model;
+  const Material& m = model.materials.materials[0];
+  const double mass = m.mass();
+  std::printf("particles          %zu of d = %.4g mm, ρ = %.4g kg/m³\n", c.particles.count, m.diameter * 1e3,
+              m.density);
+  if (c.sized) print_sizes(c);
+  std::printf("particle mass      %.6g kg   (moment of inertia %.4g kg·m²)%s\n", mass, m.inertia(),
+              c.sized ? " of the volume-mean bead" : "");
+  std::printf("total mass         %.6g kg\n", mass * c.particles.count);
+  if (model.materials.contact_model == ContactModel::hertz_mindlin)
+    print_hertz_contacts(c);
+  else
+    print_linear_contacts(c);
+  if (model.materials.rolling == RollingModel::constant)
+    std::printf("rolling resistance constant torque μ_r·R*·F_n, μ_r = %.3g with beads, %.3g with walls\n",
+                m.rolling_friction, m.wall_rolling_friction);
+  if (model.materials.cohesion == CohesionModel::sjkr)
+    std::printf("cohesion           simplified JKR (LIGGGHTS's sjkr): k_c = %.4g J/m³ with beads, %.4g with walls\n",
+                m.cohesion_energy_density, m.wall_cohesion_energy_density);
+}
+
 }  // namespace
 
 int check_command(const std::string& case_file) {
@@ -169,39 +192,29 @@ int check_command(const std::string& case_file) {
     print_clearances(c.mixer_clearances, o.diameter, m.diameter);
     std::printf("\nthe coarse system that runs:\n");
   }
-  std::printf("particles          %zu of d = %.4g mm, ρ = %.4g kg/m³\n", c.particles.count, m.diameter * 1e3,
-              m.density);
-  if (c.sized) print_sizes(c);
-  std::printf("particle mass      %.6g kg   (moment of inertia %.4g kg·m²)%s\n", mass, m.inertia(),
-              c.sized ? " of the volume-mean bead" : "");
-  std::printf("total mass         %.6g kg\n", mass * c.particles.count);
-  const bool hertz = model.materials.contact_model == ContactModel::hertz_mindlin;
-  if (hertz)
-    print_hertz_contacts(c);
+  const bool grouped = !c.particles.groups.empty();
+  if (grouped)
+    print_bead_groups(c);
   else
-    print_linear_contacts(c);
-  if (model.materials.rolling == RollingModel::constant)
-    std::printf("rolling resistance constant torque μ_r·R*·F_n, μ_r = %.3g with beads, %.3g with walls\n",
-                m.rolling_friction, m.wall_rolling_friction);
-  if (model.materials.cohesion == CohesionModel::sjkr)
-    std::printf("cohesion           simplified JKR (LIGGGHTS's sjkr): k_c = %.4g J/m³ with beads, %.4g with walls\n",
-                m.cohesion_energy_density, m.wall_cohesion_energy_density);
+    print_one_material(c);
   std::printf("steps              %.0f for %.4g s\n", std::round(c.duration / model.time_step), c.duration);
+  const bool hertz = model.materials.contact_model == ContactModel::hertz_mindlin;
   // The overlap under a load F on a wall: F/k, or Hertz's (3F/(4E*·√R))^(2/3).
   const auto overlap_under = [&](double force) {
     if (!hertz) return force / k;
     const ContactLaw& wall = model.bodies.empty() ? model.materials.pair(0, 0) : model.wall(0, 0);
     return std::pow(3 * force / (4 * wall.effective_modulus * std::sqrt(0.5 * m.diameter)), 2.0 / 3.0);
   };
-  std::printf("resting bead       overlap %s = %.4g µm (%.3g%% of d)\n", hertz ? "(3mg/(4E*·√R))^⅔" : "m·g/k",
-              overlap_under(mass * g) * 1e6, 100 * overlap_under(mass * g) / m.diameter);
+  std::printf("resting bead       overlap %s = %.4g µm (%.3g%% of d)%s\n", hertz ? "(3mg/(4E*·√R))^⅔" : "m·g/k",
+              overlap_under(mass * g) * 1e6, 100 * overlap_under(mass * g) / m.diameter,
+              grouped ? (" of a bead of '" + c.particles.groups[0].name + "'").c_str() : "");
   // Bed height from the floor area of the container (else the domain) at a
   // random-packing fraction.
   Vec3 extent = model.domain_max - model.domain_min;
   for (const Body& body : model.bodies)
     if (body.is_container) extent = body.bounds_max - body.bounds_min;
   const double floor_area = extent.x * extent.z;
-  const double height = c.particles.count * kPi * std::pow(m.diameter, 3) / 6 / (0.6 * floor_area);
+  const double height = c.particles.count * kPi * std::pow(c.bead_diameter, 3) / 6 / (0.6 * floor_area);
   const double layers = height / m.diameter;
   std::printf(
       "bed under its weight ≈ %.3g mm high (packing 0.6 over %.4g × %.4g mm); bottom overlap ≈ %.3g µm "
@@ -210,7 +223,7 @@ int check_command(const std::string& case_file) {
       100 * overlap_under(layers * mass * g) / m.diameter);
   std::printf("neighbor skin      %.4g mm, re-sort every %u rebuilds\n", model.neighbor.skin * 1e3,
               model.neighbor.resort_every);
-  const double largest = c.sized ? c.size.largest() : m.diameter;
+  const double largest = grouped ? largest_bead(c) : c.sized ? c.size.largest() : m.diameter;
   if (c.coarse_grain == 1) print_clearances(c.mixer_clearances, largest, largest);
   const MemoryEstimate memory = estimate_memory(c);
   const std::uint64_t machine = machine_memory_bytes();

@@ -30,7 +30,7 @@ int place_command(const PlaceOptions& options) {
   }
   const double placed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   initialize(c.model, state);
-  const BedReport bed = bed_report(c.model, state, c.model.materials.materials[0].diameter);
+  const BedReport bed = bed_report(c.model, state, c.bead_diameter);
   std::printf("placed %zu beads in %.1f s (case and walls included): bed height %.2f mm, fill fraction %.1f%% of "
               "the free volume (%.4g L), solids fraction %.3f below the bed height, largest overlap %.3f%% of d, "
               "%zu leaks\n",

@@ -100,6 +100,11 @@ RunSetup start_new(const RunOptions& options) {
   RunSetup s;
   s.run_case = load_case(options.case_file);
   check_memory_fits(s.run_case);
+  for (const Clearance& g : s.run_case.mixer_clearances)
+    if (g.gap < s.run_case.largest_diameter)
+      spdlog::warn("{}: [mixer]: the gap '{}' is {:.3g} mm, narrower than the largest bead ({:.3g} mm): a bead the "
+                   "blade sweeps into it is pinched (docs/GUARDS.md)",
+                   options.case_file, g.what, g.gap * 1e3, s.run_case.largest_diameter * 1e3);
   s.out_dir = options.out_dir.empty() ? (fs::path("out") / s.run_case.name).string() : options.out_dir;
   if (!s.run_case.fill_bed.empty()) {
     s.state = bed_from_snapshot(s.run_case);
@@ -107,7 +112,8 @@ RunSetup start_new(const RunOptions& options) {
     try {
       s.state = place_particles(s.run_case.model, s.run_case.particles);
     } catch (const std::runtime_error& e) {
-      throw InputError(options.case_file + ": particles.count: " + e.what());
+      throw InputError(options.case_file + (s.run_case.particles.groups.empty() ? ": particles.count: " : ": [[particles]]: ") +
+                       e.what());
     }
   }
   prepare_output(s.out_dir, options.force);

@@ -40,7 +40,7 @@ nlohmann::json prepare_bed(const Case& c, State& state, const std::string& out_d
     spdlog::info("the bed is at rest after {:.3f} s of settling ({} steps)", r.time, r.steps);
   }
   initialize(model, state);  // forces, contacts and poses at t = 0 for the checks below
-  const BedReport bed = bed_report(model, state, model.materials.materials[0].diameter);
+  const BedReport bed = bed_report(model, state, c.bead_diameter);
   const BedLabels labels = label_by_median(state.particles);
   const std::size_t leaks = count_leaks(model, state);
   j["bed_height_m"] = bed.bed_height;

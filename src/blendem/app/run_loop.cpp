@@ -252,7 +252,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
     if (s.resumed) {
       series = std::make_unique<TimeSeriesWriter>((out / "series.csv").string(), state.time, dt);
       if (analysis_every) {
-        mixing = std::make_unique<MixingSeriesWriter>((out / "mixing.csv").string(), state.time, dt);
+        mixing = std::make_unique<MixingSeriesWriter>((out / "mixing.csv").string(), c.analysis.components, state.time, dt);
         surface = std::make_unique<SurfaceSeriesWriter>((out / "surface.csv").string(), state.time, dt);
       }
       leaks = count_leaks(model, state);
@@ -266,7 +266,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       series->append(model, state, kinetic_energy(state), leaks);
       snapshot();
       if (analysis_every) {
-        mixing = std::make_unique<MixingSeriesWriter>((out / "mixing.csv").string());
+        mixing = std::make_unique<MixingSeriesWriter>((out / "mixing.csv").string(), c.analysis.components);
         surface = std::make_unique<SurfaceSeriesWriter>((out / "surface.csv").string());
         analyse();
       }

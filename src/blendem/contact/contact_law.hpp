@@ -42,6 +42,7 @@ struct ContactLaw {
   double rolling_friction = 0;  // μ_r, dimensionless: the torque is μ_r·R*·k_n·δ
   CohesionModel cohesion = CohesionModel::none;
   double cohesion_energy_density = 0;  // J/m³, k_c: the attraction is k_c·A
+  double restitution = 0;  // e as given, for reports (the kernels use damping_factor)
 };
 
 // η = β·√(m_eff·k), N·s/m (linear).

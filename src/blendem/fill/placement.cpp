@@ -1,5 +1,8 @@
 #include "blendem/fill/placement.hpp"
 
+#include <algorithm>
+#include <numeric>
+#include <random>
 #include <stdexcept>
 
 #include "blendem/fill/free_space.hpp"
@@ -13,7 +16,144 @@ std::vector<double> bead_diameters(const ParticleSpec& spec) {
   return sample_diameters(spec.size, spec.count, spec.seed);
 }
 
+std::vector<double> group_diameters(const ParticleSpec& spec, std::size_t group) {
+  const ParticleGroup& g = spec.groups.at(group);
+  if (!g.sized || g.size.kind == SizeKind::fixed) return {};
+  return sample_diameters(g.size, g.count, spec.seed + 0x9e3779b97f4a7c15ULL * (group + 1));
+}
+
+namespace {
+
+bool is_layer(GroupStart s) { return s != GroupStart::random && s != GroupStart::box; }
+bool from_low_end(GroupStart s) {
+  return s == GroupStart::bottom || s == GroupStart::low_x || s == GroupStart::low_z;
+}
+// The axis a layered group lies along: 0 height, 1 x, 2 z.
+int layer_axis_of(GroupStart s) {
+  if (s == GroupStart::low_x || s == GroupStart::high_x) return 1;
+  if (s == GroupStart::low_z || s == GroupStart::high_z) return 2;
+  return 0;
+}
+// The coordinate a layered group's sites are ranked by.
+double layer_key(int axis, Vec3 r, Vec3 down) { return axis == 1 ? r.x : axis == 2 ? r.z : -dot(r, down); }
+
+std::string group_label(const ParticleGroup& g, std::size_t k) {
+  return g.name.empty() ? "group " + std::to_string(k + 1) : "group '" + g.name + "'";
+}
+
+// The groups' beads: the box groups take their boxes' sites first (lowest
+// first); the others share the lowest free sites of the rest: the random
+// groups draw theirs at random, the layered ones split what is left along
+// their axis, from its two ends in the order the groups are given.
+State place_groups(const Model& model, const ParticleSpec& spec) {
+  const std::size_t groups = spec.groups.size();
+  std::vector<std::vector<double>> diameters(groups);
+  double radius = 0;
+  std::size_t bed_count = 0;
+  int layer_axis = -1;
+  for (std::size_t k = 0; k < groups; ++k) {
+    const ParticleGroup& g = spec.groups[k];
+    diameters[k] = group_diameters(spec, k);
+    radius = std::max(radius, 0.5 * (g.sized ? g.size.largest() : model.materials.materials.at(g.type).diameter));
+    if (g.start != GroupStart::box) bed_count += g.count;
+    if (is_layer(g.start)) {
+      if (layer_axis >= 0 && layer_axis != layer_axis_of(g.start))
+        throw std::invalid_argument("the groups' layers must all lie along one axis");
+      layer_axis = layer_axis_of(g.start);
+    }
+  }
+  const LatticeSpec lattice{spec.region_min, spec.region_max, spec.spacing, spec.jitter, 0, spec.seed, spec.fcc};
+  std::vector<std::vector<std::uint64_t>> site_of(groups);  // lattice indices, ascending
+  std::vector<std::uint64_t> taken;                          // by the box groups, sorted
+  std::vector<Vec3> position_of_site;
+  for (std::size_t k = 0; k < groups; ++k) {
+    const ParticleGroup& g = spec.groups[k];
+    if (g.start != GroupStart::box) continue;
+    std::uint64_t index = 0;
+    std::vector<Vec3> mine;
+    for_each_lattice_site(lattice, [&](Vec3 r) {
+      const bool inside = r.x >= g.box_min.x && r.y >= g.box_min.y && r.z >= g.box_min.z && r.x <= g.box_max.x &&
+                          r.y <= g.box_max.y && r.z <= g.box_max.z;
+      if (inside && !std::binary_search(taken.begin(), taken.end(), index) &&
+          is_free(model, r, radius + spec.jitter)) {
+        site_of[k].push_back(index);
+        mine.push_back(r);
+      }
+      ++index;
+      return mine.size() < g.count;
+    });
+    if (mine.size() < g.count)
+      throw std::runtime_error("only " + std::to_string(mine.size()) + " of the " + std::to_string(g.count) +
+                               " beads of " + group_label(g, k) +
+                               " fit in its box; enlarge its region_min/max or reduce placement.spacing");
+    taken.insert(taken.end(), site_of[k].begin(), site_of[k].end());
+    std::sort(taken.begin(), taken.end());
+    for (const Vec3& r : mine) position_of_site.push_back(r);
+  }
+  // The bed's sites, lowest first.
+  std::vector<Vec3> bed;
+  if (bed_count > 0) {
+    std::uint64_t index = 0;
+    for_each_lattice_site(lattice, [&](Vec3 r) {
+      if (!std::binary_search(taken.begin(), taken.end(), index) && is_free(model, r, radius + spec.jitter)) {
+        bed.push_back(r);
+      }
+      ++index;
+      return bed.size() < bed_count;
+    });
+    if (bed.size() < bed_count)
+      throw std::runtime_error("only " + std::to_string(bed.size()) + " of " + std::to_string(bed_count) +
+                               " particles fit in the placement region; enlarge placement.region_min/max "
+                               "or reduce placement.spacing");
+  }
+  std::vector<std::size_t> order(bed.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::mt19937_64 rng(spec.seed ^ 0x6a09e667f3bcc908ULL);  // not the jitter's stream
+  for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
+  std::vector<std::vector<std::size_t>> picked(groups);  // bed positions of each group
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < groups; ++k)
+    if (spec.groups[k].start == GroupStart::random)
+      for (std::size_t i = 0; i < spec.groups[k].count; ++i) picked[k].push_back(order[next++]);
+  // What the random groups left, ranked along the layers' axis (ties in lattice order).
+  std::vector<std::size_t> rest(order.begin() + static_cast<std::ptrdiff_t>(next), order.end());
+  const double g_norm = norm(model.gravity);
+  const Vec3 down = g_norm > 0 ? (1.0 / g_norm) * model.gravity : Vec3{0, -1, 0};
+  std::sort(rest.begin(), rest.end(), [&](std::size_t a, std::size_t b) {
+    const double ka = layer_key(layer_axis, bed[a], down), kb = layer_key(layer_axis, bed[b], down);
+    return ka != kb ? ka < kb : a < b;
+  });
+  std::size_t low = 0, high = rest.size();
+  for (std::size_t k = 0; k < groups; ++k) {
+    const ParticleGroup& g = spec.groups[k];
+    if (!is_layer(g.start)) continue;
+    for (std::size_t i = 0; i < g.count; ++i) picked[k].push_back(from_low_end(g.start) ? rest[low++] : rest[--high]);
+  }
+  State state;
+  ParticleStore& p = state.particles;
+  std::size_t boxed = 0;
+  for (std::size_t k = 0; k < groups; ++k) {
+    const ParticleGroup& g = spec.groups[k];
+    std::vector<Vec3> sites;
+    if (g.start == GroupStart::box) {
+      sites.assign(position_of_site.begin() + static_cast<std::ptrdiff_t>(boxed),
+                   position_of_site.begin() + static_cast<std::ptrdiff_t>(boxed + g.count));
+      boxed += g.count;
+    } else {
+      std::sort(picked[k].begin(), picked[k].end());  // in lattice order, for locality
+      for (std::size_t i : picked[k]) sites.push_back(bed[i]);
+    }
+    const std::size_t first = p.size();
+    add_particles(p, model.materials, g.type, sites, diameters[k]);
+    for (std::size_t i = first; i < p.size(); ++i) p.velocity[i] = g.initial_velocity;
+  }
+  return state;
+}
+
+}  // namespace
+
 State place_particles(const Model& model, const ParticleSpec& spec) {
+  if (!spec.groups.empty()) return place_groups(model, spec);
   const double radius = 0.5 * model.materials.materials.at(0).diameter;
   const std::vector<double> diameters = bead_diameters(spec);
   LatticeSpec lattice{spec.region_min, spec.region_max, spec.spacing, spec.jitter, 0, spec.seed, spec.fcc};

@@ -2,6 +2,7 @@
 // Initial placement of a case's particles: a jittered lattice in a region,
 // keeping only the sites where a bead fits between the walls.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "blendem/integrate/model.hpp"
@@ -9,6 +10,27 @@
 #include "blendem/particles/size_distribution.hpp"
 
 namespace blendem {
+
+// Where a group of beads starts in the bed ([[particles]] start).
+enum class GroupStart {
+  random,           // spread at random through the bed
+  bottom, top,      // a layer at the bed's bottom or top (along gravity)
+  low_x, high_x,    // a side of the bed, by x
+  low_z, high_z,    // a side of the bed, by z
+  box,              // the lattice sites in [box_min, box_max], lowest first
+};
+
+// One group of beads: a material (its type) and a size, with where it starts.
+struct ParticleGroup {
+  std::string name;
+  unsigned type = 0;  // its index in the material table
+  std::size_t count = 0;
+  bool sized = false;  // with a size distribution; else the type's diameter
+  SizeDistribution size;
+  GroupStart start = GroupStart::random;
+  Vec3 box_min, box_max;  // m, start = box
+  Vec3 initial_velocity;  // m/s
+};
 
 struct ParticleSpec {
   std::size_t count = 1000;
@@ -22,11 +44,17 @@ struct ParticleSpec {
   // when they are placed; without: the material's diameter.
   bool sized = false;
   SizeDistribution size;
+  // [[particles]] groups, placed on one lattice laid for the largest bead
+  // (count is their sum); empty: one group of type 0, as above.
+  std::vector<ParticleGroup> groups;
 };
 
 // Each bead's diameter in the order the sites are filled (empty without a
 // distribution): drawn only here, so that checking a case never holds them.
 std::vector<double> bead_diameters(const ParticleSpec& spec);
+// A group's diameters (empty without a distribution), drawn with the spec's
+// seed and the group's index.
+std::vector<double> group_diameters(const ParticleSpec& spec, std::size_t group);
 
 // A placement region of more lattice sites than this is refused (at 1.1·d
 // spacing, 10× the sites of the paper's mixer at d = 1.5 mm): a region of
@@ -34,8 +62,9 @@ std::vector<double> bead_diameters(const ParticleSpec& spec);
 // std::bad_alloc.
 inline constexpr std::uint64_t kMaxLatticeSites = 200'000'000;
 
-// Places spec.count beads of material 0 (of bead_diameters(spec)). Throws std::runtime_error naming how
-// many fit when the region is too small.
+// Places spec.count beads of material 0 (of bead_diameters(spec)), or the
+// groups' beads, each of its type. Throws std::runtime_error naming how many
+// fit when the region is too small.
 State place_particles(const Model& model, const ParticleSpec& spec);
 
 }  // namespace blendem

@@ -14,6 +14,7 @@
 #include "blendem/geometry/mesh_shapes.hpp"
 #include "blendem/io/cache_dir.hpp"
 #include "blendem/io/case_table.hpp"
+#include "blendem/io/case_materials.hpp"
 #include "blendem/io/case_sizes.hpp"
 #include "blendem/io/case_walls.hpp"
 #include "blendem/particles/coarse_grain.hpp"
@@ -24,72 +25,6 @@ namespace {
 
 constexpr Range kRestitution{0, 1, true, false};  // e in (0, 1]
 constexpr double kInf = 1e300;
-
-constexpr Range kPoisson{-1, 0.5, true, true};  // ν in (−1, 0.5)
-
-// A key of one contact law given with another: refused, naming both.
-void refuse_other_law(CaseTable& t, const std::vector<std::string>& keys, const std::string& law,
-                      const std::string& belongs) {
-  for (const std::string& key : keys)
-    if (t.has(key))
-      t.fail(key, "is a key of contact_law = \"" + belongs + "\", not of \"" + law + "\"");
-}
-
-Material read_material(CaseTable& t, MaterialTable& table) {
-  Material m;
-  m.name = t.text("name", "glass");
-  m.diameter = t.quantity("diameter", dim::length, m.diameter, positive());
-  m.density = t.quantity("density", dim::density, m.density, positive());
-  const std::string law = t.choice("contact_law", "linear", {"linear", "hertz_mindlin"});
-  if (law == "hertz_mindlin") {
-    refuse_other_law(t, {"stiffness", "damping_mass"}, law, "linear");
-    table.contact_model = ContactModel::hertz_mindlin;
-    if (!t.has("youngs_modulus")) t.fail("", "contact_law = \"hertz_mindlin\" needs youngs_modulus (Pa)");
-    m.youngs_modulus = t.quantity("youngs_modulus", dim::pressure, 0, positive());
-    m.poisson_ratio = t.number("poisson_ratio", m.poisson_ratio, kPoisson);
-    m.wall_youngs_modulus = t.quantity("wall_youngs_modulus", dim::pressure, m.youngs_modulus, positive());
-    m.wall_poisson_ratio = t.number("wall_poisson_ratio", m.poisson_ratio, kPoisson);
-  } else {
-    refuse_other_law(t, {"youngs_modulus", "poisson_ratio", "wall_youngs_modulus", "wall_poisson_ratio"}, law,
-                     "hertz_mindlin");
-    m.stiffness = t.quantity("stiffness", dim::stiffness, m.stiffness, positive());
-    table.damping_mass = t.choice("damping_mass", "effective", {"effective", "particle"}) == "particle"
-                             ? DampingMass::particle
-                             : DampingMass::effective;
-  }
-  m.restitution = t.number("restitution", m.restitution, kRestitution);
-  m.friction = t.number("friction", m.friction, non_negative());
-  m.wall_restitution = t.number("wall_restitution", m.wall_restitution, kRestitution);
-  m.wall_friction = t.number("wall_friction", m.wall_friction, non_negative());
-  if (t.choice("rolling_resistance", "none", {"none", "constant"}) == "constant") {
-    table.rolling = RollingModel::constant;
-    if (!t.has("rolling_friction"))
-      t.fail("", "rolling_resistance = \"constant\" needs rolling_friction (μ_r, dimensionless)");
-    m.rolling_friction = t.number("rolling_friction", 0, non_negative());
-    m.wall_rolling_friction = t.number("wall_rolling_friction", m.rolling_friction, non_negative());
-  } else {
-    for (const char* key : {"rolling_friction", "wall_rolling_friction"})
-      if (t.has(key)) t.fail(key, "is a key of rolling_resistance = \"constant\"; this material has none");
-  }
-  if (t.choice("cohesion", "none", {"none", "sjkr"}) == "sjkr") {
-    if (law != "hertz_mindlin")
-      t.fail("cohesion", "\"sjkr\" needs contact_law = \"hertz_mindlin\": on the linear spring its attraction "
-                         "has no pull-off force (docs/CONTACT_LAWS.md)");
-    table.cohesion = CohesionModel::sjkr;
-    if (!t.has("cohesion_energy_density"))
-      t.fail("", "cohesion = \"sjkr\" needs cohesion_energy_density (J/m³)");
-    m.cohesion_energy_density = t.quantity("cohesion_energy_density", dim::pressure, 0, non_negative());
-    m.wall_cohesion_energy_density =
-        t.quantity("wall_cohesion_energy_density", dim::pressure, m.cohesion_energy_density, non_negative());
-  } else {
-    for (const char* key : {"cohesion_energy_density", "wall_cohesion_energy_density"})
-      if (t.has(key)) t.fail(key, "is a key of cohesion = \"sjkr\"; this material has none");
-  }
-  // Hertz–Mindlin meets e only unclamped (docs/CONTACT_LAWS.md), as LIGGGHTS runs it by default.
-  table.clamp_normal = t.boolean("normal_force_clamp", law == "linear");
-  t.finish();
-  return m;
-}
 
 struct Bounds {
   Vec3 lo{kInf, kInf, kInf}, hi{-kInf, -kInf, -kInf};
@@ -174,12 +109,54 @@ void read_body(CaseTable& t, Model& model, const Material& material, Bounds& dom
   looks.resize(model.bodies.size());
   looks[b] = std::move(look);
   Body& body = model.bodies[b];
-  body.restitution = t.number("restitution", material.wall_restitution, kRestitution);
-  body.friction = t.number("friction", material.wall_friction, non_negative());
+  const bool from_materials = read_wall_material(t, ctx, body);
+  body.restitution = t.number("restitution", from_materials ? NAN : material.wall_restitution, kRestitution);
+  body.friction = t.number("friction", from_materials ? NAN : material.wall_friction, non_negative());
   body.is_container = t.boolean("container", false);
   if (auto r = t.subtable("rotation")) read_rotation(*r, body.motion);
   domain.add(bounds.lo, bounds.hi);
   t.finish();
+}
+
+// A placement region of more lattice sites than can be searched is refused,
+// on `t` (the table that holds region_min and region_max, or the root).
+void check_lattice_sites(CaseTable& t, const ParticleSpec& p, const std::string& table) {
+  const LatticeSpec lattice{p.region_min, p.region_max, p.spacing, p.jitter, 0, p.seed, p.fcc};
+  if (const std::uint64_t sites = lattice_site_count(lattice); sites > kMaxLatticeSites)
+    t.fail(t.has("region_min") ? "region_min" : "",
+           "the placement region (" + std::string(t.has("region_min") ? "" : "by default the whole domain, ") +
+               "with this spacing) holds " +
+               (sites == std::numeric_limits<std::uint64_t>::max() ? std::string("more than 10^19")
+                                                                   : std::to_string(sites)) +
+               " lattice sites; at most " + std::to_string(kMaxLatticeSites) + " are searched: give " + table +
+               ".region_min/max about the bed");
+}
+
+// [particles]: one material's beads (the single-material form).
+void read_particles(CaseTable& root, Case& c, const Bounds& domain, double d_max, double l) {
+  ParticleSpec& p = c.particles;
+  auto pt = root.subtable("particles");
+  if (!pt) root.fail("", "the case has no [particles] table");
+  c.original_count = static_cast<std::size_t>(pt->integer("count", 1000, 1, 50'000'000));
+  p.count = coarse_count(c.original_count, l);
+  p.region_min = pt->vector("region_min", dim::length, domain.lo);
+  p.region_max = pt->vector("region_max", dim::length, domain.hi);
+  if (!(p.region_max.x > p.region_min.x && p.region_max.y > p.region_min.y && p.region_max.z > p.region_min.z))
+    pt->fail("region_max", "must exceed region_min in x, y and z");
+  p.fcc = pt->choice("lattice", "cubic", {"cubic", "fcc"}) == "fcc";
+  const std::string largest = c.sized ? "the largest bead's diameter" : "the particle diameter";
+  p.spacing = l * pt->quantity("spacing", dim::length, 1.1 * d_max / l, positive());
+  if (p.spacing < d_max) pt->fail("spacing", "must be at least " + largest + ", or beads start overlapping");
+  p.jitter = l * pt->quantity("jitter", dim::length, 0.05 * d_max / l, non_negative());
+  if (2 * p.jitter > p.spacing - d_max)
+    pt->fail("jitter", "must be below (spacing − " + std::string(c.sized ? "largest " : "") +
+                           "diameter)/2, or beads may overlap");
+  p.seed = static_cast<std::uint64_t>(pt->integer("seed", 1, 0, 1LL << 62));
+  pt->accept("size");  // read above
+  p.sized = c.sized, p.size = c.size;
+  p.initial_velocity = pt->vector("initial_velocity", dim::velocity, {});
+  check_lattice_sites(*pt, p, "particles");
+  pt->finish();
 }
 
 }  // namespace
@@ -202,11 +179,20 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   Model& model = c.model;
 
   Material material;
-  if (auto t = root.subtable("material")) material = read_material(*t, model.materials);
+  // [[material]] / [[particles]]: groups of beads, type k for group k.
+  const bool grouped = has_bead_groups(root);
+  BeadGroups groups;
+  if (grouped) {
+    groups = read_bead_groups(root, model.materials);
+    material = model.materials.materials.front();
+    material.diameter = groups.volume_mean;
+  } else if (auto t = root.subtable("material")) {
+    material = read_material(*t, model.materials);
+  }
   // [particles.size], before the walls: their grids follow the largest and
   // the smallest bead. The material's diameter becomes the distribution's
   // volume-mean diameter (the analysis cells follow it).
-  if (auto pt = root.subtable("particles"))
+  if (auto pt = grouped ? std::nullopt : root.subtable("particles"))
     if (auto st = pt->subtable("size")) {
       c.size = read_size_distribution(*st);
       c.sized = true;
@@ -219,20 +205,22 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   // spacing, jitter, neighbor skin) scale with them.
   const double l = root.number("coarse_grain", 1, {1, 20, false, false});
   c.coarse_grain = l;
-  if (l != 1 && c.sized)
-    root.fail("coarse_grain", "the coarse-grain model takes beads of one size; with [particles.size] give "
-                              "coarse_grain = 1");
+  if (l != 1 && (c.sized || grouped))
+    root.fail("coarse_grain", "the coarse-grain model takes beads of one size and material; with " +
+                                  std::string(grouped ? "[[particles]] groups" : "[particles.size]") +
+                                  " give coarse_grain = 1");
   if (l != 1 && model.materials.contact_model != ContactModel::linear)
     root.fail("coarse_grain", "the coarse-grain model is the linear law's (docs/COARSE_GRAIN.md); with "
                               "contact_law = \"hertz_mindlin\" give coarse_grain = 1");
   c.original_material = material;
   material = coarse_material(material, l);
-  model.materials.materials = {material};
+  if (!grouped) model.materials.materials = {material};
   const double d = material.diameter;
+  c.bead_diameter = d;
   // The extremes of the beads' sizes (both d without a distribution).
-  const double d_min = c.sized ? c.size.smallest() : d, d_max = c.sized ? c.size.largest() : d;
-  Material smallest = material;
-  smallest.diameter = d_min;
+  const double d_min = grouped ? groups.smallest : c.sized ? c.size.smallest() : d;
+  const double d_max = grouped ? groups.largest : c.sized ? c.size.largest() : d;
+  c.largest_diameter = d_max;
 
   auto sim = root.subtable("simulation");
   double dt = 1e-5;
@@ -245,9 +233,19 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   }
   model.time_step = dt;
   const bool hertz = model.materials.contact_model == ContactModel::hertz_mindlin;
-  c.critical_time_step = hertz ? kRayleighFraction * rayleigh_time(0.5 * d_min, material.density,
-                                                                   material.youngs_modulus, material.poisson_ratio)
-                               : critical_time_step(smallest.mass(), material.stiffness);
+  // Each material's smallest bead: Eq. 15 for the linear spring, a fifth of
+  // the Rayleigh time for Hertz's.
+  c.critical_time_step = INFINITY;
+  for (std::size_t k = 0; k < model.materials.count(); ++k) {
+    Material smallest = model.materials.materials[k];
+    if (grouped && groups.groups[k].sized) smallest.diameter = groups.groups[k].size.smallest();
+    if (!grouped) smallest.diameter = d_min;
+    c.critical_time_step = std::min(
+        c.critical_time_step, hertz ? kRayleighFraction * rayleigh_time(0.5 * smallest.diameter, smallest.density,
+                                                                          smallest.youngs_modulus,
+                                                                          smallest.poisson_ratio)
+                                    : critical_time_step(smallest.mass(), smallest.stiffness));
+  }
   if (dt > c.critical_time_step && !allow_large_dt) {
     std::ostringstream out;
     out.precision(3);
@@ -304,6 +302,8 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   walls.cache_dir = options.cache_dir == "-" ? default_cache_dir() : options.cache_dir;
   walls.radius = 0.5 * d_max;
   walls.smallest_radius = 0.5 * d_min;
+  for (const Material& m : model.materials.wall_materials) walls.wall_materials.push_back(m.name);
+  walls.per_material_walls = grouped;
   std::vector<PendingMesh> pending;
   if (auto t = root.subtable("mixer")) {
     c.mixer_clearances = ribbon_mixer_clearances(read_mixer(*t, walls, model, pending, c.body_meshes));
@@ -314,41 +314,27 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   if (model.bodies.empty()) root.fail("", "the case has no [[body]] and no [mixer]: particles would fall forever");
 
   ParticleSpec& p = c.particles;
-  auto pt = root.subtable("particles");
-  if (!pt) root.fail("", "the case has no [particles] table");
-  c.original_count = static_cast<std::size_t>(pt->integer("count", 1000, 1, 50'000'000));
-  p.count = coarse_count(c.original_count, l);
-  p.region_min = pt->vector("region_min", dim::length, domain.lo);
-  p.region_max = pt->vector("region_max", dim::length, domain.hi);
-  if (!(p.region_max.x > p.region_min.x && p.region_max.y > p.region_min.y && p.region_max.z > p.region_min.z))
-    pt->fail("region_max", "must exceed region_min in x, y and z");
-  p.fcc = pt->choice("lattice", "cubic", {"cubic", "fcc"}) == "fcc";
-  const std::string largest = c.sized ? "the largest bead's diameter" : "the particle diameter";
-  p.spacing = l * pt->quantity("spacing", dim::length, 1.1 * d_max / l, positive());
-  if (p.spacing < d_max) pt->fail("spacing", "must be at least " + largest + ", or beads start overlapping");
-  p.jitter = l * pt->quantity("jitter", dim::length, 0.05 * d_max / l, non_negative());
-  if (2 * p.jitter > p.spacing - d_max)
-    pt->fail("jitter", "must be below (spacing − " + std::string(c.sized ? "largest " : "") +
-                           "diameter)/2, or beads may overlap");
-  p.seed = static_cast<std::uint64_t>(pt->integer("seed", 1, 0, 1LL << 62));
-  pt->accept("size");  // read above
-  p.sized = c.sized, p.size = c.size;
-  p.initial_velocity = pt->vector("initial_velocity", dim::velocity, {});
-  const LatticeSpec lattice{p.region_min, p.region_max, p.spacing, p.jitter, 0, p.seed, p.fcc};
-  if (const std::uint64_t sites = lattice_site_count(lattice); sites > kMaxLatticeSites)
-    pt->fail(pt->has("region_min") ? "region_min" : "",
-             "the placement region (" + std::string(pt->has("region_min") ? "" : "by default the whole domain, ") +
-                 "with this spacing) holds " +
-                 (sites == std::numeric_limits<std::uint64_t>::max() ? std::string("more than 10^19")
-                                                                     : std::to_string(sites)) +
-                 " lattice sites; at most " +
-                 std::to_string(kMaxLatticeSites) + " are searched: give particles.region_min/max about the bed");
-  pt->finish();
+  if (grouped) {
+    p.groups = groups.groups;
+    p.count = c.original_count = groups.count;
+    read_placement(root, p, domain.lo, domain.hi, d_max);
+    if (auto t = root.subtable("placement"))
+      check_lattice_sites(*t, p, "placement");
+    else
+      check_lattice_sites(root, p, "placement");
+  } else {
+    if (root.has("placement"))
+      root.fail("placement", "[placement] is for [[particles]] groups; a [particles] table holds its own region, "
+                             "lattice, spacing, jitter and seed");
+    read_particles(root, c, domain, d_max, l);
+  }
   domain.add(p.region_min, p.region_max);
 
   // The cells are the original beads' (the same physical sampling volume), the
   // top layer three original diameters deep, but never thinner than one coarse bead.
   c.analysis.reference_diameter = c.original_material.diameter;
+  c.analysis.bead_diameter = d;
+  for (const ParticleGroup& g : c.particles.groups) c.analysis.components.push_back(g.name);
   const double default_depth = std::max(3 * c.original_material.diameter, d);
   if (auto t = root.subtable("analysis")) {
     AnalysisSettings& a = c.analysis;
@@ -376,6 +362,9 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
     if (t->has("bed")) {
       const std::string bed = t->text("bed", "");
       if (bed.empty()) t->fail("bed", "must name a snapshot file (.bin)");
+      if (grouped)
+        t->fail("bed", "a starting bed takes beads of one material and size; with [[particles]] groups the case "
+                       "places and settles its own");
       if (c.sized && c.size.kind != SizeKind::fixed)
         t->fail("bed", "a starting bed takes beads of one size; with a size distribution the case places and settles "
                        "its own");

@@ -37,6 +37,10 @@ struct Case {
   std::vector<TriangleMesh> body_meshes;
   double duration = 0.1;  // s of simulated time
   double critical_time_step = 0;  // s, Eq. 15 for the smallest particle
+  // m, the beads' volume-mean diameter as run (coarse under coarse graining):
+  // the analysis cells' and the bed report's bead.
+  double bead_diameter = 0;
+  double largest_diameter = 0;  // m, of any bead as run
   // Coarse graining (docs/COARSE_GRAIN.md): the scale factor l and the original
   // beads the case describes; `model` and `particles` hold the coarse system.
   double coarse_grain = 1;

@@ -153,6 +153,20 @@ std::vector<double> CaseTable::quantities(const std::string& key, Dimension dime
   return out;
 }
 
+std::vector<std::string> CaseTable::texts(const std::string& key) {
+  const toml::node* n = node(key);
+  if (!n) fail(key, "is required here");
+  const toml::array* a = n->as_array();
+  if (!a || a->empty()) fail(key, "expected a non-empty array of strings");
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const auto* s = a->get(k)->as_string();
+    if (!s) fail(key, "expected strings, as [\"glass\", \"steel\"]");
+    out.push_back(s->get());
+  }
+  return out;
+}
+
 Vec3 CaseTable::vector(const std::string& key, Dimension dimension, Vec3 fallback) {
   return optional_vector(key, dimension).value_or(fallback);
 }

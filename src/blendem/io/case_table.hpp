@@ -42,7 +42,12 @@ class CaseTable {
   std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback, Range range = {});
   // An array of quantities of one dimension (each a number in SI or a string with a unit).
   std::vector<double> quantities(const std::string& key, Dimension dimension, Range range = {});
+  // An array of strings.
+  std::vector<std::string> texts(const std::string& key);
   bool has(const std::string& key) const { return table_.contains(key); }
+  // Whether the key holds a table ([key]) or an array of tables ([[key]]).
+  bool holds_table(const std::string& key) const { return table_.get_as<toml::table>(key) != nullptr; }
+  bool holds_array(const std::string& key) const { return table_.get_as<toml::array>(key) != nullptr; }
   // Whether the key holds exactly this string (a word such as "none" where a quantity may stand).
   bool holds_word(const std::string& key, const std::string& word) const {
     const auto* s = table_.get_as<std::string>(key);

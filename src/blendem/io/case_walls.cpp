@@ -42,6 +42,21 @@ bool contains(Vec3 lo, Vec3 hi, Vec3 a, Vec3 b, double tol) {
 
 }  // namespace
 
+bool read_wall_material(CaseTable& t, const WallContext& ctx, Body& body) {
+  if (t.has("material")) {
+    const std::string name = t.text("material", "");
+    if (ctx.wall_materials.empty())
+      t.fail("material", "a wall names a material of the case's [[material]] list; this case has one [material]");
+    std::string known;
+    for (std::size_t k = 0; k < ctx.wall_materials.size(); ++k) {
+      if (ctx.wall_materials[k] == name) body.material = static_cast<int>(k);
+      known += (known.empty() ? "" : ", ") + in_quotes(ctx.wall_materials[k]);
+    }
+    if (body.material < 0) t.fail("material", "unknown material " + in_quotes(name) + "; the case's materials are " + known);
+  }
+  return body.material >= 0 || ctx.per_material_walls;
+}
+
 void read_rotation(CaseTable& r, RotationMotion& m) {
   m.enabled = true;
   m.axis_point = r.vector("axis_point", dim::length, {});
@@ -79,8 +94,9 @@ void read_mesh_body(CaseTable& t, const WallContext& ctx, Model& model, std::vec
     p.container_given = true;
     body.is_container = t.boolean("container", false);
   }
-  body.restitution = t.number("restitution", body.restitution, kRestitution);
-  body.friction = t.number("friction", body.friction, non_negative());
+  const bool from_materials = read_wall_material(t, ctx, body);
+  body.restitution = t.number("restitution", from_materials ? NAN : body.restitution, kRestitution);
+  body.friction = t.number("friction", from_materials ? NAN : body.friction, non_negative());
   if (auto r = t.subtable("rotation")) read_rotation(*r, body.motion);
   files.push_back(fs::absolute(path).string());
   pending.push_back(std::move(p));
@@ -143,9 +159,12 @@ RibbonMixerSpec read_mixer(CaseTable& t, const WallContext& ctx, Model& model, s
   casing.container_given = true;
   // Both bodies take the material's wall law unless the mixer gives its own.
   const Material& material = model.materials.materials.front();
-  const double e = t.number("wall_restitution", material.wall_restitution, kRestitution);
-  const double mu = t.number("wall_friction", material.wall_friction, non_negative());
+  Body& casing_body = model.bodies[casing.body];
+  const bool from_materials = read_wall_material(t, ctx, casing_body);
+  const double e = t.number("wall_restitution", from_materials ? NAN : material.wall_restitution, kRestitution);
+  const double mu = t.number("wall_friction", from_materials ? NAN : material.wall_friction, non_negative());
   for (unsigned b : {casing.body, blade_body}) {
+    model.bodies[b].material = casing_body.material;
     model.bodies[b].restitution = e;
     model.bodies[b].friction = mu;
   }

@@ -19,6 +19,10 @@ struct WallContext {
   std::string cache_dir;  // baked grids; empty: no cache
   double radius = 0;      // m, the largest bead's radius: the grids' band reaches beyond it
   double smallest_radius = 0;  // m, the smallest bead's: the grids' default spacing follows it (0: radius)
+  // The materials a wall may name (`material = "..."`); the walls of a case
+  // of bead groups take each bead material's wall_* values by default.
+  std::vector<std::string> wall_materials;
+  bool per_material_walls = false;
 };
 
 struct PendingMesh {
@@ -36,6 +40,10 @@ struct PendingMesh {
 double box_gap(const Body& a, const Body& b);
 // Warns (log) of each solid mesh whose box is away from every container's.
 void warn_of_meshes_far_away(const std::vector<PendingMesh>& pending, const Model& model);
+
+// A wall's `material` key (Body::material), and whether its restitution and
+// friction default to NaN (the materials' pair, or each bead material's wall_* values).
+bool read_wall_material(CaseTable& t, const WallContext& ctx, Body& body);
 
 // [body.rotation] of any body: axis_point, axis, speed, ramp, start.
 void read_rotation(CaseTable& r, RotationMotion& motion);

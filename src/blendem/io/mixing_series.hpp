@@ -12,13 +12,17 @@ namespace blendem {
 
 class MixingSeriesWriter {
  public:
-  explicit MixingSeriesWriter(const std::string& path);                            // new run
-  MixingSeriesWriter(const std::string& path, double resume_time, double time_step);  // resumed run
+  // `components`: the mixture's components' names (rows of their own and two
+  // more columns, fraction and segregation); empty: none.
+  MixingSeriesWriter(const std::string& path, const std::vector<std::string>& components);  // new run
+  MixingSeriesWriter(const std::string& path, const std::vector<std::string>& components, double resume_time,
+                     double time_step);  // resumed run
   void append(double time, double rotations, const std::vector<MixingRow>& rows);
   const RowsDigest& digest() const { return csv_.digest(); }
 
  private:
   CsvAppender csv_;
+  std::vector<std::string> components_;
 };
 
 }  // namespace blendem

@@ -38,11 +38,13 @@ void write_snapshot(const std::string& path, const State& state) {
     for (std::size_t k = 0; k < n; ++k) out[k] = values[slot[k]];
     return out;
   };
+  bool typed = false;  // several types: version 2, else version 1 as before
+  for (std::uint16_t t : p.type) typed |= t != 0;
   write_file_atomically(
       path,
       [&](std::ostream& out) {
         out.write(kSnapshotMagic, 8);
-        put(out, kSnapshotVersion);
+        put(out, typed ? kSnapshotVersion : std::uint32_t{1});
         put(out, std::uint32_t{0});
         put(out, static_cast<std::uint64_t>(n));
         put(out, state.time);
@@ -52,6 +54,7 @@ void write_snapshot(const std::string& path, const State& state) {
         put_array(out, by_id(p.velocity));
         put_array(out, by_id(p.angular_velocity));
         put_array(out, by_id(p.radius));
+        if (typed) put_array(out, by_id(p.type));
       },
       true);
 }
@@ -66,18 +69,19 @@ Snapshot read_snapshot(const std::string& path) {
   std::uint64_t n = 0;
   Snapshot s;
   get(in, version, path);
-  if (version != kSnapshotVersion)
-    throw InputError(path + ": snapshot version " + std::to_string(version) + ", this blendem reads version " +
+  if (version != 1 && version != kSnapshotVersion)
+    throw InputError(path + ": snapshot version " + std::to_string(version) + ", this blendem reads versions 1 to " +
                      std::to_string(kSnapshotVersion));
   get(in, reserved, path);
   get(in, n, path);
-  // The arrays take 84 bytes a particle after the 40-byte header; a count that
-  // the file cannot hold is refused before anything is allocated.
+  // The arrays take 84 bytes a particle (86 in version 2) after the 40-byte
+  // header; a count that the file cannot hold is refused before anything is allocated.
   const std::streamoff here = in.tellg();
   in.seekg(0, std::ios::end);
   const std::streamoff end = in.tellg();
   in.seekg(here);
-  if (n != static_cast<std::uint64_t>(end - 40) / 84 || static_cast<std::uint64_t>(end - 40) % 84 != 0)
+  const std::uint64_t per_bead = version == 1 ? 84 : 86;
+  if (n != static_cast<std::uint64_t>(end - 40) / per_bead || static_cast<std::uint64_t>(end - 40) % per_bead != 0)
     throw InputError(path + ": truncated or corrupt snapshot (its size does not match its particle count)");
   get(in, s.time, path);
   get(in, s.step, path);
@@ -86,6 +90,10 @@ Snapshot read_snapshot(const std::string& path) {
   get_array(in, s.velocity, n, path);
   get_array(in, s.angular_velocity, n, path);
   get_array(in, s.radius, n, path);
+  if (version == 1)
+    s.type.assign(n, 0);
+  else
+    get_array(in, s.type, n, path);
   return s;
 }
 

@@ -8,7 +8,9 @@
 namespace blendem {
 
 inline constexpr char kSnapshotMagic[8] = {'B', 'L', 'N', 'D', 'S', 'N', 'A', 'P'};
-inline constexpr std::uint32_t kSnapshotVersion = 1;
+// Version 1: the arrays up to radius. Version 2 adds each bead's type
+// (uint16) after them, written only when the beads are of several types.
+inline constexpr std::uint32_t kSnapshotVersion = 2;
 
 void write_snapshot(const std::string& path, const State& state);
 
@@ -18,6 +20,7 @@ struct Snapshot {
   std::vector<std::uint32_t> id;
   std::vector<Vec3> position, velocity, angular_velocity;
   std::vector<double> radius;
+  std::vector<std::uint16_t> type;  // the material table's index, by id (all 0 in a version 1 file)
 };
 
 // Reads a snapshot; throws InputError naming the file when it is not one.

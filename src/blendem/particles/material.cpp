@@ -38,6 +38,50 @@ void set_hertz(ContactLaw& law, double e1, double nu1, double e2, double nu2, do
 
 }  // namespace
 
+const Interaction* MaterialTable::interaction(const std::string& a, const std::string& b) const {
+  for (const Interaction& i : interactions)
+    if (i.pairs(a, b)) return &i;
+  return nullptr;
+}
+
+namespace {
+
+// An interaction's value where it gives one, else the two materials' mean.
+double pair_value(const Interaction* over, double Interaction::*field, double a, double b) {
+  if (over && std::isfinite(over->*field)) return over->*field;
+  return 0.5 * (a + b);
+}
+
+// The law of two materials; `effective_mass` for the linear dashpot.
+ContactLaw pair_of(const MaterialTable& t, const Material& ma, const Material& mb, double effective_mass) {
+  const Interaction* over = t.interaction(ma.name, mb.name);
+  ContactLaw law;
+  const double restitution = pair_value(over, &Interaction::restitution, ma.restitution, mb.restitution);
+  law.restitution = restitution;
+  law.friction = pair_value(over, &Interaction::friction, ma.friction, mb.friction);
+  law.clamp_normal = t.clamp_normal;
+  law.rolling = t.rolling;
+  law.rolling_friction = t.rolling == RollingModel::none
+                             ? 0
+                             : pair_value(over, &Interaction::rolling_friction, ma.rolling_friction,
+                                          mb.rolling_friction);
+  law.cohesion = t.cohesion;
+  law.cohesion_energy_density = t.cohesion == CohesionModel::none
+                                    ? 0
+                                    : pair_value(over, &Interaction::cohesion_energy_density,
+                                                 ma.cohesion_energy_density, mb.cohesion_energy_density);
+  if (t.contact_model == ContactModel::hertz_mindlin) {
+    set_hertz(law, ma.youngs_modulus, ma.poisson_ratio, mb.youngs_modulus, mb.poisson_ratio, restitution);
+    return law;
+  }
+  law.stiffness = 0.5 * (ma.stiffness + mb.stiffness);
+  law.damping_factor = damping_factor_from_restitution(restitution);
+  law.nominal_damping = damping_coefficient(law, effective_mass);
+  return law;
+}
+
+}  // namespace
+
 void MaterialTable::build_pair_laws() {
   const std::size_t n = materials.size();
   pair_law.assign(n * n, {});
@@ -45,31 +89,34 @@ void MaterialTable::build_pair_laws() {
     for (std::size_t b = 0; b < n; ++b) {
       const Material& ma = materials[a];
       const Material& mb = materials[b];
-      ContactLaw& law = pair_law[a * n + b];
-      const double restitution = 0.5 * (ma.restitution + mb.restitution);
-      law.friction = 0.5 * (ma.friction + mb.friction);
-      law.clamp_normal = clamp_normal;
-      law.rolling = rolling;
-      law.rolling_friction = rolling == RollingModel::none ? 0 : 0.5 * (ma.rolling_friction + mb.rolling_friction);
-      law.cohesion = cohesion;
-      law.cohesion_energy_density =
-          cohesion == CohesionModel::none ? 0 : 0.5 * (ma.cohesion_energy_density + mb.cohesion_energy_density);
-      if (contact_model == ContactModel::hertz_mindlin) {
-        set_hertz(law, ma.youngs_modulus, ma.poisson_ratio, mb.youngs_modulus, mb.poisson_ratio, restitution);
-        continue;
-      }
-      law.stiffness = 0.5 * (ma.stiffness + mb.stiffness);
-      law.damping_factor = damping_factor_from_restitution(restitution);
       const double effective_mass = damping_mass == DampingMass::particle
                                         ? 0.5 * (ma.mass() + mb.mass())
                                         : 1.0 / (1.0 / ma.mass() + 1.0 / mb.mass());
-      law.nominal_damping = damping_coefficient(law, effective_mass);
+      pair_law[a * n + b] = pair_of(*this, ma, mb, effective_mass);
     }
+}
+
+ContactLaw wall_material_law(const MaterialTable& table, const Material& material, const Material& wall,
+                             double restitution, double friction) {
+  ContactLaw law = pair_of(table, material, wall, material.mass());
+  if (std::isfinite(friction)) law.friction = friction;
+  if (std::isfinite(restitution)) {
+    law.restitution = restitution;
+    law.damping_factor = table.contact_model == ContactModel::hertz_mindlin
+                             ? hertz_damping_factor(restitution)
+                             : damping_factor_from_restitution(restitution);
+    if (table.contact_model == ContactModel::linear) law.nominal_damping = damping_coefficient(law, material.mass());
+  }
+  return law;
 }
 
 ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal,
                             ContactModel model, RollingModel rolling, CohesionModel cohesion) {
+  // NaN: the bead material's own values with walls (a case of several materials).
+  if (std::isnan(restitution)) restitution = material.wall_restitution;
+  if (std::isnan(friction)) friction = material.wall_friction;
   ContactLaw law{material.stiffness, damping_factor_from_restitution(restitution), friction, clamp_normal, 0};
+  law.restitution = restitution;
   law.rolling = rolling;
   law.rolling_friction = rolling == RollingModel::none ? 0 : material.wall_rolling_friction;
   law.cohesion = cohesion;

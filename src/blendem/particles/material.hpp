@@ -1,6 +1,7 @@
 #pragma once
 // Materials of the particles and the contact laws between them. Users give
 // physical quantities; the damping factor is derived here (SPEC §2).
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -40,9 +41,20 @@ struct Material {
   double inertia() const;  // kg·m², solid sphere
 };
 
-// Contact laws indexed by particle type pair and by (body, type).
+// Values calibrated for one pair of materials ([[interaction]]), by the
+// materials' names; NaN: the mean of the two materials' own.
+struct Interaction {
+  std::string a, b;
+  double restitution = NAN, friction = NAN, rolling_friction = NAN, cohesion_energy_density = NAN;
+  bool pairs(const std::string& x, const std::string& y) const { return (a == x && b == y) || (a == y && b == x); }
+};
+
+// Contact laws indexed by particle type pair and by (body, type). A type is
+// a group of beads ([[particles]]): its material with the group's mean size.
 struct MaterialTable {
   std::vector<Material> materials;
+  std::vector<Material> wall_materials;   // what walls are made of (Body::material)
+  std::vector<Interaction> interactions;  // overrides of pairs, by material name
   DampingMass damping_mass = DampingMass::effective;
   bool clamp_normal = true;
   ContactModel contact_model = ContactModel::linear;  // every pair's and every wall's
@@ -52,14 +64,24 @@ struct MaterialTable {
 
   std::size_t count() const { return materials.size(); }
   const ContactLaw& pair(unsigned a, unsigned b) const { return pair_law[a * materials.size() + b]; }
-  // Fills pair_law from the materials: means of the two materials' values.
+  // Fills pair_law from the materials: means of the two materials' values,
+  // or an interaction's where one names the pair.
   void build_pair_laws();
+  // The interaction of two materials by name, or null.
+  const Interaction* interaction(const std::string& a, const std::string& b) const;
 };
 
-// The law between a particle of `material` and a wall with the given values.
+// The law between a particle of `material` and a wall with the given values
+// (NaN: the material's wall_restitution, wall_friction).
 ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal,
                             ContactModel model = ContactModel::linear, RollingModel rolling = RollingModel::none,
                             CohesionModel cohesion = CohesionModel::none);
+
+// The law between a bead of `material` and a wall of `wall` (another
+// material): the two materials' pair law as between beads, the bead's mass
+// in the dashpot; restitution and friction, when finite, override.
+ContactLaw wall_material_law(const MaterialTable& table, const Material& material, const Material& wall,
+                             double restitution, double friction);
 
 // Hertz–Mindlin's effective moduli of two materials (E, ν each), Pa.
 double effective_youngs_modulus(double e1, double nu1, double e2, double nu2);

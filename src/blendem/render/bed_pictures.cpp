@@ -21,12 +21,24 @@ struct Panel {
   double cut;
 };
 
+struct Colour {
+  double r, g, b;
+  const char* name;
+};
+constexpr Colour kGroupColours[] = {{0, 0, 0, "black"},           {1, 1, 1, "white"},
+                                    {0.90, 0.62, 0, "orange"},     {0.34, 0.71, 0.91, "sky blue"},
+                                    {0, 0.62, 0.45, "green"},      {0.94, 0.89, 0.26, "yellow"},
+                                    {0, 0.45, 0.70, "blue"},       {0.84, 0.37, 0, "vermillion"}};
+constexpr std::size_t kColours = sizeof kGroupColours / sizeof kGroupColours[0];
+
 double px(Vec3 r) { return r.x; }
 double py(Vec3 r) { return r.y; }
 double pz(Vec3 r) { return r.z; }
 double neg_x(Vec3 r) { return -r.x; }
 
 }  // namespace
+
+const char* group_colour_name(std::size_t group) { return kGroupColours[group % kColours].name; }
 
 void draw_bed_picture(const std::string& path, const BedPictureInput& in, int panel_h) {
   const Vec3 lo = in.lo, hi = in.hi;
@@ -35,12 +47,15 @@ void draw_bed_picture(const std::string& path, const BedPictureInput& in, int pa
   mean_r = in.radius.empty() ? 1e-3 : mean_r / in.radius.size();
   const double slab = in.slab > 0 ? in.slab : 4 * mean_r;
   const double xc = 0.5 * (lo.x + hi.x), zc = 0.5 * (lo.z + hi.z);
-  const Panel panels[] = {
-      {"front slice, x labels", 0, px, py, pz, lo.x, hi.x, lo.y, hi.y, true, pz, zc},
-      {"front slice, y labels", 1, px, py, pz, lo.x, hi.x, lo.y, hi.y, true, pz, zc},
-      {"side slice, z labels", 2, pz, py, neg_x, lo.z, hi.z, lo.y, hi.y, true, px, xc},
-      {"top view, z labels", 2, pz, px, py, lo.z, hi.z, lo.x, hi.x, false, px, 0},
-  };
+  const bool by_group = !in.group_names.empty();
+  const std::vector<Panel> panels =
+      by_group ? std::vector<Panel>{{"front slice", 0, px, py, pz, lo.x, hi.x, lo.y, hi.y, true, pz, zc},
+                                    {"side slice", 0, pz, py, neg_x, lo.z, hi.z, lo.y, hi.y, true, px, xc},
+                                    {"top view", 0, pz, px, py, lo.z, hi.z, lo.x, hi.x, false, px, 0}}
+               : std::vector<Panel>{{"front slice, x labels", 0, px, py, pz, lo.x, hi.x, lo.y, hi.y, true, pz, zc},
+                                    {"front slice, y labels", 1, px, py, pz, lo.x, hi.x, lo.y, hi.y, true, pz, zc},
+                                    {"side slice, z labels", 2, pz, py, neg_x, lo.z, hi.z, lo.y, hi.y, true, px, xc},
+                                    {"top view, z labels", 2, pz, px, py, lo.z, hi.z, lo.x, hi.x, false, px, 0}};
   const double scale = panel_h / (hi.y - lo.y);  // pixels per metre, common to every panel
   const int margin = 24, title_h = 22, caption_h = 26;
   int width = margin;
@@ -81,9 +96,14 @@ void draw_bed_picture(const std::string& path, const BedPictureInput& in, int pa
     for (std::size_t i : order) {
       const Vec3 r = in.position[i];
       const double cx = x_left + (p.u(r) - p.u0) * scale, cy = top + h - (p.v(r) - p.v0) * scale;
-      const bool b = i < in.labels.size() && ((in.labels[i] >> p.axis_label) & 1);
       cairo_arc(cr, cx, cy, std::max(0.6, in.radius[i] * scale), 0, 2 * M_PI);
-      cairo_set_source_rgb(cr, b ? 1 : 0, b ? 1 : 0, b ? 1 : 0);
+      if (by_group) {
+        const Colour& c = kGroupColours[(i < in.group.size() ? in.group[i] : 0) % kColours];
+        cairo_set_source_rgb(cr, c.r, c.g, c.b);
+      } else {
+        const bool b = i < in.labels.size() && ((in.labels[i] >> p.axis_label) & 1);
+        cairo_set_source_rgb(cr, b ? 1 : 0, b ? 1 : 0, b ? 1 : 0);
+      }
       cairo_fill(cr);
     }
     cairo_restore(cr);

@@ -16,6 +16,7 @@
 #include "blendem/render/bed_pictures.hpp"
 #include "blendem/report/gnuplot.hpp"
 #include "blendem/report/html_page.hpp"
+#include "blendem/report/mixture_report.hpp"
 
 namespace fs = std::filesystem;
 
@@ -382,12 +383,21 @@ struct Report {
       in.hi = hi;
       char caption[160];
       const double rot = interpolate(main.time, main.rotations, snap.time);
-      std::snprintf(caption, sizeof caption, "t = %.3f s, %.2f rotations; black: below the median plane, white: above",
-                    snap.time, std::isnan(rot) ? 0.0 : rot);
+      std::snprintf(caption, sizeof caption, "t = %.3f s, %.2f rotations; ", snap.time, std::isnan(rot) ? 0.0 : rot);
       in.caption = caption;
+      const std::vector<ParticleGroup>& groups = run.run_case.particles.groups;
+      if (groups.empty()) {
+        in.caption += "black: below the median plane, white: above";
+      } else {  // a mixture: each bead in its group's colour
+        in.group = snap.type;
+        for (std::size_t k = 0; k < groups.size(); ++k) {
+          in.group_names.push_back(groups[k].name);
+          in.caption += std::string(k ? ", " : "") + group_colour_name(k) + ": " + groups[k].name;
+        }
+      }
       const std::string name = "state_" + snaps[s].stem().string().substr(9) + ".png";
       draw_bed_picture((fig / name).string(), in);
-      page.figure((fig / name).string(), std::string("Mixing state at ") + caption);
+      page.figure((fig / name).string(), "Mixing state at " + in.caption);
     }
   }
 
@@ -431,6 +441,7 @@ std::string write_run_report(const RunData& run, const RunReportOptions& options
                    ". Figures, their data and gnuplot scripts are in <code>" + html_escape(fig.string()) + "</code>.");
   r.case_section();
   r.mixing_section();
+  if (!r.main.time.empty()) mixture_section(r.page, r.fig, run, r.main.ratio);
   r.surface_section();
   r.loads_section();
   r.pictures_section(options.pictures, options.picture_times);

@@ -32,6 +32,10 @@ struct Body {
   RotationMotion motion;
   double restitution = 0.9;  // particle–wall
   double friction = 0.3;     // particle–wall
+  // What the wall is made of (MaterialTable::wall_materials), or −1: its law
+  // is the bead material's wall_* values. With a material, a NaN restitution
+  // or friction is the two materials' pair value.
+  int material = -1;
   Vec3 bounds_min, bounds_max;  // m, world frame at rest; for the domain and leaks
   bool is_container = false;    // particles live inside its bounds
 };

@@ -1,0 +1,115 @@
+#include "blendem/analysis/component_mixing.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "blendem/core/constants.hpp"
+
+namespace blendem {
+
+ComponentCells count_component_cells(const std::vector<Vec3>& positions, const std::vector<double>& radius,
+                                     const std::vector<std::uint16_t>& type, std::size_t components,
+                                     const CellSampling& s) {
+  const std::size_t n = positions.size();
+  if (radius.size() != n || type.size() != n) throw std::invalid_argument("component cells: one radius and type a bead");
+  if (!(s.side > 0) || !(s.diameter > 0)) throw std::invalid_argument("component cells: side and diameter must be > 0");
+  const Vec3 extent = s.hi - s.lo;
+  const long nx = static_cast<long>(std::ceil(extent.x / s.side)), ny = static_cast<long>(std::ceil(extent.y / s.side));
+  const long nz = static_cast<long>(std::ceil(extent.z / s.side));
+  ComponentCells out;
+  out.cells_total = static_cast<std::size_t>(nx * ny * nz);
+  out.components = components;
+  const std::size_t cells = out.cells_total;
+  double r_max = 0;
+  for (double r : radius) r_max = std::max(r_max, r);
+  const double quantum = r_max > 0 ? 4294967296.0 / (r_max * r_max * r_max) : 0;  // 2³² for the largest bead
+  // Per thread: [count | volume | volume per component] × cells.
+  std::vector<std::vector<std::uint64_t>> partial;
+#pragma omp parallel
+  {
+#pragma omp single
+    partial.resize(static_cast<std::size_t>(omp_get_num_threads()));
+    std::vector<std::uint64_t>& local = partial[static_cast<std::size_t>(omp_get_thread_num())];
+    local.assign((2 + components) * cells, 0);
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
+      const Vec3 q = positions[i] - s.lo;
+      const long cx = static_cast<long>(std::floor(q.x / s.side)), cy = static_cast<long>(std::floor(q.y / s.side));
+      const long cz = static_cast<long>(std::floor(q.z / s.side));
+      if (cx < 0 || cy < 0 || cz < 0 || cx >= nx || cy >= ny || cz >= nz || type[i] >= components) continue;
+      const std::size_t c = static_cast<std::size_t>((cz * ny + cy) * nx + cx);
+      const std::uint64_t v = static_cast<std::uint64_t>(std::llround(radius[i] * radius[i] * radius[i] * quantum));
+      ++local[c];
+      local[cells + c] += v;
+      local[(2 + type[i]) * cells + c] += v;
+    }
+  }
+  out.count.assign(cells, 0);
+  out.volume.assign(cells, 0);
+  out.component_volume.assign(components * cells, 0);
+  out.volume_of.assign(components, 0);
+  for (const std::vector<std::uint64_t>& local : partial)
+    for (std::size_t c = 0; c < cells; ++c) {
+      out.count[c] += static_cast<std::uint32_t>(local[c]);
+      out.volume[c] += local[cells + c];
+      for (std::size_t k = 0; k < components; ++k) out.component_volume[k * cells + c] += local[(2 + k) * cells + c];
+    }
+  for (std::size_t c = 0; c < cells; ++c) {
+    out.volume_all += out.volume[c];
+    for (std::size_t k = 0; k < components; ++k) out.volume_of[k] += out.component_volume[k * cells + c];
+  }
+  return out;
+}
+
+CellIndices component_indices(const ComponentCells& cells, std::size_t k, const CellSampling& s) {
+  CellIndices r;
+  r.lacey = r.lacey_std_error = r.kramer = r.ashton_valentin = r.rsd = NAN;
+  r.cells_total = cells.cells_total;
+  if (k >= cells.components || cells.volume_all == 0 || cells.volume_of[k] == 0 ||
+      cells.volume_of[k] == cells.volume_all)
+    return r;  // nothing to mix
+  const double close_packed = s.packing * s.side * s.side * s.side / (kPi * s.diameter * s.diameter * s.diameter / 6);
+  const double keep = s.keep_fraction * close_packed;
+  r.y = static_cast<double>(cells.volume_of[k]) / static_cast<double>(cells.volume_all);
+  double sum_sq = 0, beads = 0;
+  for (std::size_t c = 0; c < r.cells_total; ++c) {
+    if (cells.count[c] == 0 || cells.count[c] < keep) continue;
+    const double yi = static_cast<double>(cells.component_volume[k * r.cells_total + c]) /
+                      static_cast<double>(cells.volume[c]);
+    sum_sq += (yi - r.y) * (yi - r.y);
+    beads += cells.count[c];
+    ++r.cells_kept;
+  }
+  finish_indices(r, sum_sq, beads);
+  return r;
+}
+
+double vertical_segregation(const std::vector<double>& height, const std::vector<std::uint16_t>& type,
+                            std::size_t c) {
+  const std::size_t n = height.size();
+  if (type.size() != n) throw std::invalid_argument("vertical_segregation: one type a bead");
+  double sum_all = 0, sum_c = 0;
+  std::size_t n_c = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sum_all += height[i];
+    if (type[i] == c) sum_c += height[i], ++n_c;
+  }
+  if (n_c == 0 || n_c == n) return NAN;
+  const double mean_all = sum_all / n, mean_c = sum_c / n_c;
+  std::vector<double> sorted(height);
+  std::sort(sorted.begin(), sorted.end());
+  // The mean height of the n_c highest (or lowest) beads: c's most segregated place.
+  double extreme = 0;
+  if (mean_c >= mean_all)
+    for (std::size_t i = n - n_c; i < n; ++i) extreme += sorted[i];
+  else
+    for (std::size_t i = 0; i < n_c; ++i) extreme += sorted[i];
+  extreme /= n_c;
+  const double span = std::abs(extreme - mean_all);
+  return span > 0 ? (mean_c - mean_all) / span : 0;
+}
+
+}  // namespace blendem

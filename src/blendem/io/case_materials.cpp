@@ -1,0 +1,341 @@
+#include "blendem/io/case_materials.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "blendem/core/constants.hpp"
+#include "blendem/core/user_text.hpp"
+#include "blendem/io/case_sizes.hpp"
+
+namespace blendem {
+namespace {
+
+constexpr Range kRestitution{0, 1, true, false};  // e in (0, 1]
+constexpr Range kPoisson{-1, 0.5, true, true};    // ν in (−1, 0.5)
+const std::vector<std::string> kSwitchKeys{"contact_law", "rolling_resistance", "cohesion", "normal_force_clamp",
+                                           "damping_mass"};
+
+// A key of one contact law given with another: refused, naming both.
+void refuse_other_law(CaseTable& t, const std::vector<std::string>& keys, const std::string& law,
+                      const std::string& belongs) {
+  for (const std::string& key : keys)
+    if (t.has(key)) t.fail(key, "is a key of contact_law = \"" + belongs + "\", not of \"" + law + "\"");
+}
+
+// The laws every pair shares: contact_law, rolling_resistance, cohesion,
+// normal_force_clamp and damping_mass.
+void read_switches(CaseTable& t, MaterialTable& table) {
+  const std::string law = t.choice("contact_law", "linear", {"linear", "hertz_mindlin"});
+  const bool hertz = law == "hertz_mindlin";
+  table.contact_model = hertz ? ContactModel::hertz_mindlin : ContactModel::linear;
+  if (hertz)
+    refuse_other_law(t, {"damping_mass"}, law, "linear");
+  else
+    table.damping_mass = t.choice("damping_mass", "effective", {"effective", "particle"}) == "particle"
+                             ? DampingMass::particle
+                             : DampingMass::effective;
+  table.rolling =
+      t.choice("rolling_resistance", "none", {"none", "constant"}) == "constant" ? RollingModel::constant
+                                                                                 : RollingModel::none;
+  if (t.choice("cohesion", "none", {"none", "sjkr"}) == "sjkr") {
+    if (!hertz)
+      t.fail("cohesion", "\"sjkr\" needs contact_law = \"hertz_mindlin\": on the linear spring its attraction "
+                         "has no pull-off force (docs/CONTACT_LAWS.md)");
+    table.cohesion = CohesionModel::sjkr;
+  }
+  // Hertz–Mindlin meets e only unclamped (docs/CONTACT_LAWS.md), as LIGGGHTS runs it by default.
+  table.clamp_normal = t.boolean("normal_force_clamp", !hertz);
+}
+
+// A material's values under the table's laws; `none_here` says, in an
+// error, where the laws are set ("this material has none", "[contact] sets none").
+void read_values(CaseTable& t, const MaterialTable& table, Material& m, const std::string& none_here) {
+  m.density = t.quantity("density", dim::density, m.density, positive());
+  if (table.contact_model == ContactModel::hertz_mindlin) {
+    refuse_other_law(t, {"stiffness"}, "hertz_mindlin", "linear");
+    if (!t.has("youngs_modulus")) t.fail("", "contact_law = \"hertz_mindlin\" needs youngs_modulus (Pa)");
+    m.youngs_modulus = t.quantity("youngs_modulus", dim::pressure, 0, positive());
+    m.poisson_ratio = t.number("poisson_ratio", m.poisson_ratio, kPoisson);
+    m.wall_youngs_modulus = t.quantity("wall_youngs_modulus", dim::pressure, m.youngs_modulus, positive());
+    m.wall_poisson_ratio = t.number("wall_poisson_ratio", m.poisson_ratio, kPoisson);
+  } else {
+    refuse_other_law(t, {"youngs_modulus", "poisson_ratio", "wall_youngs_modulus", "wall_poisson_ratio"}, "linear",
+                     "hertz_mindlin");
+    m.stiffness = t.quantity("stiffness", dim::stiffness, m.stiffness, positive());
+  }
+  m.restitution = t.number("restitution", m.restitution, kRestitution);
+  m.friction = t.number("friction", m.friction, non_negative());
+  m.wall_restitution = t.number("wall_restitution", m.wall_restitution, kRestitution);
+  m.wall_friction = t.number("wall_friction", m.wall_friction, non_negative());
+  if (table.rolling == RollingModel::constant) {
+    if (!t.has("rolling_friction"))
+      t.fail("", "rolling_resistance = \"constant\" needs rolling_friction (μ_r, dimensionless)");
+    m.rolling_friction = t.number("rolling_friction", 0, non_negative());
+    m.wall_rolling_friction = t.number("wall_rolling_friction", m.rolling_friction, non_negative());
+  } else {
+    for (const char* key : {"rolling_friction", "wall_rolling_friction"})
+      if (t.has(key)) t.fail(key, "is a key of rolling_resistance = \"constant\"; " + none_here);
+  }
+  if (table.cohesion == CohesionModel::sjkr) {
+    if (!t.has("cohesion_energy_density")) t.fail("", "cohesion = \"sjkr\" needs cohesion_energy_density (J/m³)");
+    m.cohesion_energy_density = t.quantity("cohesion_energy_density", dim::pressure, 0, non_negative());
+    m.wall_cohesion_energy_density =
+        t.quantity("wall_cohesion_energy_density", dim::pressure, m.cohesion_energy_density, non_negative());
+  } else {
+    for (const char* key : {"cohesion_energy_density", "wall_cohesion_energy_density"})
+      if (t.has(key)) t.fail(key, "is a key of cohesion = \"sjkr\"; " + none_here);
+  }
+}
+
+std::string names_of(const std::vector<Material>& list) {
+  std::string out;
+  for (const Material& m : list) out += (out.empty() ? "" : ", ") + in_quotes(m.name);
+  return out;
+}
+
+int material_index(CaseTable& t, const std::string& key, const std::string& name, const std::vector<Material>& list) {
+  for (std::size_t k = 0; k < list.size(); ++k)
+    if (list[k].name == name) return static_cast<int>(k);
+  t.fail(key, "unknown material " + in_quotes(name) + "; the case's materials are " + names_of(list));
+}
+
+void read_interactions(CaseTable& root, MaterialTable& table) {
+  const std::vector<Material>& list = table.wall_materials;
+  const std::string none_here = "[contact] sets none";
+  for (CaseTable& t : root.array_of_tables("interaction")) {
+    const std::vector<std::string> names = t.texts("materials");
+    if (names.size() != 2) t.fail("materials", "must name two materials (the same one twice for a material with itself)");
+    Interaction in;
+    in.a = list[material_index(t, "materials", names[0], list)].name;
+    in.b = list[material_index(t, "materials", names[1], list)].name;
+    if (table.interaction(in.a, in.b))
+      t.fail("materials", "the pair " + in_quotes(in.a) + ", " + in_quotes(in.b) + " has an [[interaction]] already");
+    if (t.has("restitution")) in.restitution = t.number("restitution", 0, kRestitution);
+    if (t.has("friction")) in.friction = t.number("friction", 0, non_negative());
+    if (t.has("rolling_friction")) {
+      if (table.rolling == RollingModel::none)
+        t.fail("rolling_friction", "is a key of rolling_resistance = \"constant\"; " + none_here);
+      in.rolling_friction = t.number("rolling_friction", 0, non_negative());
+    }
+    if (t.has("cohesion_energy_density")) {
+      if (table.cohesion == CohesionModel::none)
+        t.fail("cohesion_energy_density", "is a key of cohesion = \"sjkr\"; " + none_here);
+      in.cohesion_energy_density = t.quantity("cohesion_energy_density", dim::pressure, 0, non_negative());
+    }
+    if (std::isnan(in.restitution) && std::isnan(in.friction) && std::isnan(in.rolling_friction) &&
+        std::isnan(in.cohesion_energy_density))
+      t.fail("", "an [[interaction]] gives at least one of restitution, friction, rolling_friction, "
+                 "cohesion_energy_density");
+    t.finish();
+    table.interactions.push_back(in);
+  }
+}
+
+// The materials of a case in the groups' form: [[material]] with [contact],
+// or one [material] (its laws in it), or none (Table 1's glass).
+std::vector<Material> read_material_list(CaseTable& root, MaterialTable& table) {
+  const std::string sizes_there = "each [[particles]] group gives its beads' size (diameter or [particles.size])";
+  if (root.holds_table("material")) {
+    CaseTable t = *root.subtable("material");
+    if (t.has("diameter")) t.fail("diameter", sizes_there);
+    if (root.has("contact"))
+      root.fail("contact", "[contact] goes with a [[material]] list; one [material] holds its laws itself");
+    return {read_material(t, table)};
+  }
+  if (auto c = root.subtable("contact")) {
+    read_switches(*c, table);
+    c->finish();
+  }
+  std::vector<Material> list;
+  for (CaseTable& t : root.array_of_tables("material")) {
+    for (const std::string& key : kSwitchKeys)
+      if (t.has(key)) t.fail(key, "is a key of [contact]: in a [[material]] list every pair has the laws of [contact]");
+    if (t.has("diameter")) t.fail("diameter", sizes_there);
+    if (!t.has("name")) t.fail("", "a [[material]] needs a name (groups, walls and interactions name it)");
+    Material m;
+    m.name = t.text("name", "");
+    if (m.name.empty()) t.fail("name", "must not be empty");
+    for (const Material& other : list)
+      if (other.name == m.name) t.fail("name", in_quotes(m.name) + " names an earlier [[material]] too");
+    read_values(t, table, m, "[contact] sets none");
+    t.finish();
+    list.push_back(m);
+  }
+  if (list.empty()) list.push_back(Material{"glass"});
+  return list;
+}
+
+GroupStart start_of(const std::string& word) {
+  if (word == "bottom") return GroupStart::bottom;
+  if (word == "top") return GroupStart::top;
+  if (word == "low_x") return GroupStart::low_x;
+  if (word == "high_x") return GroupStart::high_x;
+  if (word == "low_z") return GroupStart::low_z;
+  if (word == "high_z") return GroupStart::high_z;
+  if (word == "box") return GroupStart::box;
+  return GroupStart::random;
+}
+
+// 0: height, 1: x, 2: z; −1 for random and box.
+int layer_axis(GroupStart s) {
+  switch (s) {
+    case GroupStart::bottom:
+    case GroupStart::top: return 0;
+    case GroupStart::low_x:
+    case GroupStart::high_x: return 1;
+    case GroupStart::low_z:
+    case GroupStart::high_z: return 2;
+    default: return -1;
+  }
+}
+
+}  // namespace
+
+Material read_material(CaseTable& t, MaterialTable& table) {
+  Material m;
+  m.name = t.text("name", "glass");
+  m.diameter = t.quantity("diameter", dim::length, m.diameter, positive());
+  read_switches(t, table);
+  read_values(t, table, m, "this material has none");
+  t.finish();
+  return m;
+}
+
+bool has_bead_groups(const CaseTable& root) { return root.holds_array("material") || root.holds_array("particles"); }
+
+BeadGroups read_bead_groups(CaseTable& root, MaterialTable& table) {
+  const std::vector<Material> list = read_material_list(root, table);
+  table.wall_materials = list;
+  read_interactions(root, table);
+  if (root.holds_table("particles"))
+    root.fail("particles", "with a [[material]] list give the beads as [[particles]] groups, each naming its "
+                           "material (cases/reference.toml)");
+  std::optional<double> total_mass;
+  if (auto p = root.subtable("placement")) total_mass = p->optional_quantity("total_mass", dim::mass, positive());
+  BeadGroups out;
+  std::vector<CaseTable> tables = root.array_of_tables("particles");
+  if (tables.empty()) root.fail("", "the case has no [[particles]] groups");
+  int fractions = 0, axis = -1;
+  double fraction_sum = 0;
+  double volume_sum = 0;  // Σ N·E[d³]
+  table.materials.clear();
+  for (std::size_t k = 0; k < tables.size(); ++k) {
+    CaseTable& t = tables[k];
+    ParticleGroup g;
+    g.type = static_cast<unsigned>(k);
+    if (!t.has("material") && list.size() > 1)
+      t.fail("", "give material: one of " + names_of(list));
+    const int mi = material_index(t, "material", t.text("material", list[0].name), list);
+    Material m = list[static_cast<std::size_t>(mi)];
+    g.name = t.text("name", m.name);
+    // The name labels the group's rows in mixing.csv (a CSV field) and its beads in the report.
+    if (g.name.empty() || g.name.find_first_of(",\"\n\r") != std::string::npos || g.name == "x" ||
+        g.name == "y" || g.name == "z" || g.name == "mean")
+      t.fail(t.has("name") ? "name" : "material",
+             "a group's name labels its rows in mixing.csv: not empty, no comma, quote or line break, and "
+             "not x, y, z or mean");
+    for (const ParticleGroup& other : out.groups)
+      if (other.name == g.name)
+        t.fail(t.has("name") ? "name" : "", in_quotes(g.name) + " names an earlier group too; give each group a name");
+    if (auto st = t.subtable("size")) {
+      if (t.has("diameter")) t.fail("diameter", "the sizes are given in [particles.size]; give only one of the two");
+      g.size = read_size_distribution(*st);
+      g.sized = g.size.kind != SizeKind::fixed;
+      m.diameter = g.sized ? expected_volume_mean_diameter(g.size) : g.size.diameter;
+    } else {
+      m.diameter = t.quantity("diameter", dim::length, m.diameter, positive());
+    }
+    const double bead_mass = m.mass();  // of the mean bead volume
+    const int given = t.has("count") + t.has("mass") + t.has("mass_fraction");
+    if (given != 1) t.fail("", given == 0 ? "give one of count, mass and mass_fraction" : "give only one of count, mass and mass_fraction");
+    if (t.has("count")) {
+      g.count = static_cast<std::size_t>(t.integer("count", 1, 1, 50'000'000));
+    } else {
+      double mass = 0;
+      std::string key = "mass";
+      if (t.has("mass")) {
+        mass = t.quantity("mass", dim::mass, 0, positive());
+      } else {
+        key = "mass_fraction";
+        const double f = t.number("mass_fraction", 0, {0, 1, true, false});
+        if (!total_mass) t.fail("mass_fraction", "is a share of placement.total_mass; give it (kg)");
+        ++fractions;
+        fraction_sum += f;
+        mass = f * *total_mass;
+      }
+      const double n = std::round(mass / bead_mass);
+      if (n < 1 || n > 50e6) {
+        std::ostringstream why;
+        why.precision(4);
+        why << "makes " << (n < 1 ? "less than one bead" : "more than 5·10⁷ beads") << " (a bead of the mean volume is "
+            << bead_mass << " kg)";
+        t.fail(key, why.str());
+      }
+      g.count = static_cast<std::size_t>(n);
+    }
+    g.start = start_of(t.choice("start", "random", {"random", "bottom", "top", "low_x", "high_x", "low_z", "high_z", "box"}));
+    if (g.start == GroupStart::box) {
+      if (!t.has("region_min") || !t.has("region_max"))
+        t.fail("start", "\"box\" needs region_min and region_max (m): the box the group starts in");
+      g.box_min = t.vector("region_min", dim::length, {});
+      g.box_max = t.vector("region_max", dim::length, {});
+      if (!(g.box_max.x > g.box_min.x && g.box_max.y > g.box_min.y && g.box_max.z > g.box_min.z))
+        t.fail("region_max", "must exceed region_min in x, y and z");
+    } else {
+      for (const char* key : {"region_min", "region_max"})
+        if (t.has(key)) t.fail(key, "is a key of start = \"box\"");
+    }
+    if (const int a = layer_axis(g.start); a >= 0) {
+      if (axis >= 0 && axis != a)
+        t.fail("start", "the layered groups must share one axis: bottom/top, low_x/high_x or low_z/high_z");
+      axis = a;
+    }
+    g.initial_velocity = t.vector("initial_velocity", dim::velocity, {});
+    t.accept("size");
+    t.finish();
+    const double lo = g.sized ? g.size.smallest() : m.diameter, hi = g.sized ? g.size.largest() : m.diameter;
+    out.smallest = k == 0 ? lo : std::min(out.smallest, lo);
+    out.largest = std::max(out.largest, hi);
+    out.count += g.count;
+    volume_sum += static_cast<double>(g.count) * m.diameter * m.diameter * m.diameter;
+    table.materials.push_back(m);
+    out.groups.push_back(std::move(g));
+  }
+  if (fractions > 0 && fractions != static_cast<int>(tables.size()))
+    root.fail("particles", "give every group a mass_fraction, or none (the fractions share placement.total_mass)");
+  if (fractions > 0 && std::abs(fraction_sum - 1) > 1e-6) {
+    std::ostringstream why;
+    why << "the groups' mass_fraction values sum to " << fraction_sum << ", not 1";
+    root.fail("particles", why.str());
+  }
+  if (total_mass && fractions == 0)
+    root.subtable("placement")->fail("total_mass", "is shared by the groups' mass_fraction; no group gives one");
+  if (out.count > 50'000'000) root.fail("particles", "the groups hold more than 5·10⁷ beads together");
+  if (table.materials.size() > 64) root.fail("particles", "more than 64 groups");
+  out.volume_mean = std::cbrt(volume_sum / static_cast<double>(out.count));
+  return out;
+}
+
+void read_placement(CaseTable& root, ParticleSpec& p, Vec3 domain_lo, Vec3 domain_hi, double largest) {
+  std::optional<CaseTable> t = root.subtable("placement");
+  p.region_min = t ? t->vector("region_min", dim::length, domain_lo) : domain_lo;
+  p.region_max = t ? t->vector("region_max", dim::length, domain_hi) : domain_hi;
+  p.spacing = 1.1 * largest;
+  p.jitter = 0.05 * largest;
+  if (!t) return;
+  if (!(p.region_max.x > p.region_min.x && p.region_max.y > p.region_min.y && p.region_max.z > p.region_min.z))
+    t->fail("region_max", "must exceed region_min in x, y and z");
+  p.fcc = t->choice("lattice", "cubic", {"cubic", "fcc"}) == "fcc";
+  p.spacing = t->quantity("spacing", dim::length, p.spacing, positive());
+  if (p.spacing < largest) t->fail("spacing", "must be at least the largest bead's diameter, or beads start overlapping");
+  // By default 0.05·d, or less where the spacing leaves less room.
+  p.jitter = t->quantity("jitter", dim::length, std::min(p.jitter, 0.45 * (p.spacing - largest)), non_negative());
+  if (2 * p.jitter > p.spacing - largest)
+    t->fail("jitter", "must be below (spacing − largest diameter)/2, or beads may overlap");
+  p.seed = static_cast<std::uint64_t>(t->integer("seed", 1, 0, 1LL << 62));
+  t->accept("total_mass");  // read with the groups
+  t->finish();
+}
+
+}  // namespace blendem

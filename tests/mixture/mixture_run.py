@@ -1,0 +1,97 @@
+#!/usr/bin/python3
+"""A mixture run end to end: two groups of two materials ([[material]],
+[[interaction]], [[particles]] placed bottom and top) through `blendem run`
+and `blendem report`. mixing.csv has a row per component with its volume
+share p and segregation index (−1 for the bottom group at t = 0, exactly:
+the groups are placed in layers); the snapshots carry each bead's type
+(format version 2); the report draws the components and colours the beads
+by group.
+
+usage: mixture_run.py BLENDEM_EXE WORK_DIR
+"""
+import csv
+import os
+import struct
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from cli_cases import Checks, paddle_box_walls  # noqa: E402
+
+exe, work = sys.argv[1], sys.argv[2]
+os.makedirs(work, exist_ok=True)
+case = os.path.join(work, "mixture.toml")
+with open(case, "w") as f:
+    f.write("""name = "mixture"
+[simulation]
+duration = "0.04 s"
+[[material]]
+name = "glass"
+[[material]]
+name = "steel"
+density = "7800 kg/m3"
+restitution = 0.6
+[[interaction]]
+materials = ["glass", "steel"]
+friction = 0.5
+[placement]
+region_min = ["1 mm", "1 mm", "1 mm"]
+region_max = ["29 mm", "45 mm", "29 mm"]
+spacing = "2.1 mm"
+[[particles]]
+name = "fine glass"
+material = "glass"
+count = 1200
+diameter = "1.5 mm"
+start = "bottom"
+[[particles]]
+name = "coarse steel"
+material = "steel"
+count = 600
+diameter = "1.9 mm"
+start = "top"
+[analysis]
+interval = "0.02 s"
+ratios = [27]
+[output]
+snapshot_interval = "0.02 s"
+""" + paddle_box_walls(30, 50, 4, 5, 1.5, 300))
+out = os.path.join(work, "mixture_run")
+subprocess.run([exe, "run", case, "--out", out, "--force", "--quiet", "--threads", "2"], check=True)
+check = Checks()
+
+rows = list(csv.DictReader(open(os.path.join(out, "mixing.csv"))))
+header = open(os.path.join(out, "mixing.csv")).readline().strip().split(",")
+check(header[-2:] == ["fraction", "segregation"], f"mixing.csv ends with fraction, segregation: {header}")
+fine = [r for r in rows if r["axis"] == "fine glass"]
+coarse = [r for r in rows if r["axis"] == "coarse steel"]
+check(len(fine) == 3 and len(coarse) == 3, f"a row per component at t = 0, 0.02, 0.04: {len(fine)}, {len(coarse)}")
+p = 1200 * 1.5**3 / (1200 * 1.5**3 + 600 * 1.9**3)
+for r in fine:
+    check(abs(float(r["fraction"]) - p) < 1e-7, f"the fine glass's volume share {r['fraction']} is {p:.8f}")
+for a, b in zip(fine, coarse):
+    check(abs(float(a["fraction"]) + float(b["fraction"]) - 1) < 1e-12, "the two shares sum to 1")
+    # With two components, one's cells are the other's complement: the same σ², the same M.
+    check(abs(float(a["lacey"]) - float(b["lacey"])) < 1e-9 or a["lacey"] == b["lacey"] == "nan",
+          f"M of a binary mixture's two components agree: {a['lacey']} {b['lacey']}")
+check(float(fine[0]["segregation"]) == -1.0, f"the bottom group starts at S = −1: {fine[0]['segregation']}")
+check(float(coarse[0]["segregation"]) == 1.0, f"the top group starts at S = +1: {coarse[0]['segregation']}")
+check(all(r["fraction"] == "" for r in rows if r["axis"] in ("x", "y", "z", "mean")), "median rows leave p empty")
+
+# The last snapshot: version 2, a type per bead, 1200 of type 0 and 600 of type 1.
+snaps = sorted(os.listdir(os.path.join(out, "snapshots")))
+data = open(os.path.join(out, "snapshots", snaps[-1]), "rb").read()
+version, n = struct.unpack_from("<I", data, 8)[0], struct.unpack_from("<Q", data, 16)[0]
+check(version == 2 and len(data) == 40 + 86 * n, f"snapshot version {version}, {len(data)} bytes for {n} beads")
+types = struct.unpack_from(f"<{n}H", data, 40 + 84 * n)
+check(types.count(0) == 1200 and types.count(1) == 600, "the snapshot's types are the groups'")
+radius = struct.unpack_from(f"<{n}d", data, 40 + 76 * n)
+check(all(abs(radius[i] - (0.75e-3 if types[i] == 0 else 0.95e-3)) < 1e-15 for i in range(n)),
+      "each bead has its group's radius")
+
+subprocess.run([exe, "report", out], check=True, stdout=subprocess.DEVNULL)
+page = open(os.path.join(out, "report.html")).read()
+check("The mixture&#39;s components" in page or "The mixture's components" in page, "the report has the section")
+check(os.path.exists(os.path.join(out, "report", "components.png")), "the components' figure is drawn")
+check("black: fine glass, white: coarse steel" in page, "the pictures colour beads by group")
+check.finish("mixture run: components in mixing.csv, typed snapshots, the report's section")
