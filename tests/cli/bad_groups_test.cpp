@@ -135,6 +135,16 @@ TEST_F(BadCase, GroupStarts) {
   expect_located(check(groups("start = \"top\"", "start = \"above\"")), "particles[1].start");
   expect_located(check(groups("start = \"top\"", "start = \"box\"")), "particles[1].start");
   expect_located(check(groups("start = \"top\"", "region_min = [0, 0, 0]")), "particles[1].region_min");
+  expect_located(check(groups("start = \"top\"", "spacing = \"4 mm\"")), "particles[1].spacing");
+  const std::string boxes = groups("start = \"bottom\"", "start = \"box\"\nregion_min = [0, 0, 0]\nregion_max = [0.03, 0.03, 0.03]");
+  expect_located(check(boxes.substr(0, boxes.find("start = \"top\"")) +
+                       "start = \"box\"\nregion_min = [0, 0.02, 0]\nregion_max = [0.03, 0.06, 0.03]" +
+                       boxes.substr(boxes.find("start = \"top\"") + 13)),
+                 "particles[1].region_min");
+  expect_located(check(boxes.substr(0, boxes.find("start = \"top\"")) +
+                       "start = \"box\"\nregion_min = [0, 0.03, 0]\nregion_max = [0.03, 0.06, 0.03]\n"
+                       "spacing = \"2.9 mm\"" + boxes.substr(boxes.find("start = \"top\"") + 13)),
+                 "particles[1].spacing");
   expect_located(check(groups("name = \"large\"", "name = \"small\"")), "particles[1].name");
   expect_located(check(groups("name = \"large\"", "name = \"a,b\"")), "particles[1].name");
 }

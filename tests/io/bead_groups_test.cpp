@@ -203,24 +203,32 @@ TEST(BeadGroups, LayeredGroupsArePlacedApart) {
   EXPECT_EQ(again.particles.position, sx.particles.position);
 }
 
-TEST(BeadGroups, RandomAndBoxGroups) {
+// Filling by size class: each group in a box of its own, on its own lattice.
+TEST(BeadGroups, BoxGroupsFillTheirBoxesOnLatticesOfTheirOwn) {
   std::string text = kHertz;
-  text.replace(text.find("start = \"bottom\""), 16, "start = \"random\"");
+  text.replace(text.find("start = \"bottom\""), 16,
+               "start = \"box\"\nregion_min = [0, 0, 0]\nregion_max = [0.03, 0.02, 0.03]");
   text.replace(text.find("start = \"top\""), 13,
-               "start = \"box\"\nregion_min = [0.015, 0.03, 0]\nregion_max = [0.03, 0.08, 0.03]");
+               "start = \"box\"\nregion_min = [0, 0.02, 0]\nregion_max = [0.03, 0.08, 0.03]\nspacing = \"3.2 mm\"");
   const Case c = load(text + kWalls);
   const State s = place_particles(c.model, c.particles);
   const ParticleStore& p = s.particles;
-  for (std::size_t i : of_type(p, 1)) {
-    EXPECT_GE(p.position[i].x, 0.015);
-    EXPECT_GE(p.position[i].y, 0.03);
-  }
-  // The random group fills the bottom of the rest: its sites are the lowest free
-  // ones, none in the box's.
-  const std::vector<std::size_t> small = of_type(p, 0);
+  const std::vector<std::size_t> small = of_type(p, 0), large = of_type(p, 1);
   ASSERT_EQ(small.size(), 300u);
+  // Each bead wholly in its box: the small ones below y = 20 mm, the large above.
+  for (std::size_t i : small) EXPECT_LE(p.position[i].y + p.radius[i], 0.02);
+  for (std::size_t i : large) EXPECT_GE(p.position[i].y - p.radius[i], 0.02);
+  // The small beads on their own lattice (2.2 mm), closer than the large ones' 3.2 mm.
+  double nearest = 1;
   for (std::size_t a : small)
-    for (std::size_t b : of_type(p, 1)) ASSERT_GT(norm(p.position[a] - p.position[b]), p.radius[a] + p.radius[b]);
+    for (std::size_t b : small)
+      if (a != b) nearest = std::min(nearest, norm(p.position[a] - p.position[b]));
+  EXPECT_LT(nearest, 2.2e-3 + 2 * 0.1e-3 + 1e-9);
+  EXPECT_GT(nearest, 2e-3);
+  // 300 beads at 2.2 mm fill the bottom of a 30 mm box in under three layers.
+  double top = 0;
+  for (std::size_t i : small) top = std::max(top, p.position[i].y);
+  EXPECT_LT(top, 3 * 2.2e-3 + 1e-3 + 0.1e-3);
 }
 
 TEST(BeadGroups, ARandomTracerSpreadsThroughALayeredBed) {

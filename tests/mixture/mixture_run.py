@@ -94,4 +94,13 @@ page = open(os.path.join(out, "report.html")).read()
 check("The mixture&#39;s components" in page or "The mixture's components" in page, "the report has the section")
 check(os.path.exists(os.path.join(out, "report", "components.png")), "the components' figure is drawn")
 check("black: fine glass, white: coarse steel" in page, "the pictures colour beads by group")
+# The README's two-material example is a valid case.
+readme = open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "README.md")).read()
+section = readme[readme.index("## A mixture: two materials"):]
+example = section[section.index("```toml\n") + 8:section.index("```\n\n")]
+with open(os.path.join(work, "readme_mixture.toml"), "w") as f:
+    f.write(example + '[simulation]\nduration = "1 ms"\n')
+checked = subprocess.run([exe, "check", os.path.join(work, "readme_mixture.toml")], capture_output=True, text=True)
+check(checked.returncode == 0 and "bead groups        2" in checked.stdout,
+      f"the README's mixture example checks: {checked.stderr.strip()}")
 check.finish("mixture run: components in mixing.csv, typed snapshots, the report's section")

@@ -25,7 +25,7 @@ int place_command(const PlaceOptions& options) {
     std::fprintf(stderr, "blendem: error: %s\n", e.what());
     return kExitBadInput;
   } catch (const std::runtime_error& e) {
-    std::fprintf(stderr, "blendem: error: %s: particles.count: %s\n", options.case_file.c_str(), e.what());
+    std::fprintf(stderr, "blendem: error: %s: %s: %s\n", options.case_file.c_str(), c.particles.groups.empty() ? "particles.count" : "[[particles]]", e.what());
     return kExitBadInput;
   }
   const double placed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -41,21 +41,50 @@ std::string group_label(const ParticleGroup& g, std::size_t k) {
   return g.name.empty() ? "group " + std::to_string(k + 1) : "group '" + g.name + "'";
 }
 
-// The groups' beads: the box groups take their boxes' sites first (lowest
-// first); the others share the lowest free sites of the rest: the random
-// groups draw theirs at random, the layered ones split what is left along
-// their axis, from its two ends in the order the groups are given.
+// Whether a bead of radius r at c lies inside the box inflated by `pad`.
+bool inside(Vec3 c, double r, Vec3 lo, Vec3 hi, double pad) {
+  return c.x - r >= lo.x - pad && c.y - r >= lo.y - pad && c.z - r >= lo.z - pad && c.x + r <= hi.x + pad &&
+         c.y + r <= hi.y + pad && c.z + r <= hi.z + pad;
+}
+bool touches(Vec3 c, double r, Vec3 lo, Vec3 hi) {
+  return c.x + r > lo.x && c.y + r > lo.y && c.z + r > lo.z && c.x - r < hi.x && c.y - r < hi.y && c.z - r < hi.z;
+}
+
+// The groups' beads. A box group fills its box on a lattice of its own (its
+// spacing, for its own largest bead: filling by size class), lowest sites
+// first, each bead wholly inside the box. The others share the lowest free
+// sites of the common lattice, away from every box: the random groups draw
+// theirs at random, the layered ones split what is left along their axis,
+// from its two ends in the order the groups are given.
 State place_groups(const Model& model, const ParticleSpec& spec) {
   const std::size_t groups = spec.groups.size();
   std::vector<std::vector<double>> diameters(groups);
-  double radius = 0;
+  double radius = 0;  // the largest bead of the groups on the common lattice
   std::size_t bed_count = 0;
   int layer_axis = -1;
+  std::vector<std::vector<Vec3>> boxed(groups);
   for (std::size_t k = 0; k < groups; ++k) {
     const ParticleGroup& g = spec.groups[k];
     diameters[k] = group_diameters(spec, k);
-    radius = std::max(radius, 0.5 * (g.sized ? g.size.largest() : model.materials.materials.at(g.type).diameter));
-    if (g.start != GroupStart::box) bed_count += g.count;
+    const double r_max =
+        0.5 * (g.sized ? g.size.largest() : model.materials.materials.at(g.type).diameter);
+    if (g.start == GroupStart::box) {
+      const double jitter = g.box_jitter >= 0 ? g.box_jitter : spec.jitter;
+      const LatticeSpec own{g.box_min, g.box_max, g.box_spacing > 0 ? g.box_spacing : 2.2 * r_max, jitter, 0,
+                            spec.seed + 0x9e3779b97f4a7c15ULL * (k + 1), spec.fcc};
+      for_each_lattice_site(own, [&](Vec3 r) {
+        if (inside(r, r_max + jitter, g.box_min, g.box_max, 0) && is_free(model, r, r_max + jitter))
+          boxed[k].push_back(r);
+        return boxed[k].size() < g.count;
+      });
+      if (boxed[k].size() < g.count)
+        throw std::runtime_error("only " + std::to_string(boxed[k].size()) + " of the " + std::to_string(g.count) +
+                                 " beads of " + group_label(g, k) +
+                                 " fit in its box; enlarge its region_min/max or reduce its spacing");
+      continue;
+    }
+    radius = std::max(radius, r_max);
+    bed_count += g.count;
     if (is_layer(g.start)) {
       if (layer_axis >= 0 && layer_axis != layer_axis_of(g.start))
         throw std::invalid_argument("the groups' layers must all lie along one axis");
@@ -63,42 +92,15 @@ State place_groups(const Model& model, const ParticleSpec& spec) {
     }
   }
   const LatticeSpec lattice{spec.region_min, spec.region_max, spec.spacing, spec.jitter, 0, spec.seed, spec.fcc};
-  std::vector<std::vector<std::uint64_t>> site_of(groups);  // lattice indices, ascending
-  std::vector<std::uint64_t> taken;                          // by the box groups, sorted
-  std::vector<Vec3> position_of_site;
-  for (std::size_t k = 0; k < groups; ++k) {
-    const ParticleGroup& g = spec.groups[k];
-    if (g.start != GroupStart::box) continue;
-    std::uint64_t index = 0;
-    std::vector<Vec3> mine;
-    for_each_lattice_site(lattice, [&](Vec3 r) {
-      const bool inside = r.x >= g.box_min.x && r.y >= g.box_min.y && r.z >= g.box_min.z && r.x <= g.box_max.x &&
-                          r.y <= g.box_max.y && r.z <= g.box_max.z;
-      if (inside && !std::binary_search(taken.begin(), taken.end(), index) &&
-          is_free(model, r, radius + spec.jitter)) {
-        site_of[k].push_back(index);
-        mine.push_back(r);
-      }
-      ++index;
-      return mine.size() < g.count;
-    });
-    if (mine.size() < g.count)
-      throw std::runtime_error("only " + std::to_string(mine.size()) + " of the " + std::to_string(g.count) +
-                               " beads of " + group_label(g, k) +
-                               " fit in its box; enlarge its region_min/max or reduce placement.spacing");
-    taken.insert(taken.end(), site_of[k].begin(), site_of[k].end());
-    std::sort(taken.begin(), taken.end());
-    for (const Vec3& r : mine) position_of_site.push_back(r);
-  }
-  // The bed's sites, lowest first.
+  // The bed's sites, lowest first, clear of the boxes.
   std::vector<Vec3> bed;
   if (bed_count > 0) {
-    std::uint64_t index = 0;
     for_each_lattice_site(lattice, [&](Vec3 r) {
-      if (!std::binary_search(taken.begin(), taken.end(), index) && is_free(model, r, radius + spec.jitter)) {
-        bed.push_back(r);
-      }
-      ++index;
+      bool clear = true;
+      for (std::size_t k = 0; k < groups && clear; ++k)
+        if (spec.groups[k].start == GroupStart::box)
+          clear = !touches(r, radius + spec.jitter, spec.groups[k].box_min, spec.groups[k].box_max);
+      if (clear && is_free(model, r, radius + spec.jitter)) bed.push_back(r);
       return bed.size() < bed_count;
     });
     if (bed.size() < bed_count)
@@ -131,14 +133,11 @@ State place_groups(const Model& model, const ParticleSpec& spec) {
   }
   State state;
   ParticleStore& p = state.particles;
-  std::size_t boxed = 0;
   for (std::size_t k = 0; k < groups; ++k) {
     const ParticleGroup& g = spec.groups[k];
     std::vector<Vec3> sites;
     if (g.start == GroupStart::box) {
-      sites.assign(position_of_site.begin() + static_cast<std::ptrdiff_t>(boxed),
-                   position_of_site.begin() + static_cast<std::ptrdiff_t>(boxed + g.count));
-      boxed += g.count;
+      sites = std::move(boxed[k]);
     } else {
       std::sort(picked[k].begin(), picked[k].end());  // in lattice order, for locality
       for (std::size_t i : picked[k]) sites.push_back(bed[i]);

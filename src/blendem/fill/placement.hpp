@@ -17,7 +17,7 @@ enum class GroupStart {
   bottom, top,      // a layer at the bed's bottom or top (along gravity)
   low_x, high_x,    // a side of the bed, by x
   low_z, high_z,    // a side of the bed, by z
-  box,              // the lattice sites in [box_min, box_max], lowest first
+  box,              // a lattice of its own in [box_min, box_max], lowest first
 };
 
 // One group of beads: a material (its type) and a size, with where it starts.
@@ -28,7 +28,9 @@ struct ParticleGroup {
   bool sized = false;  // with a size distribution; else the type's diameter
   SizeDistribution size;
   GroupStart start = GroupStart::random;
-  Vec3 box_min, box_max;  // m, start = box
+  Vec3 box_min, box_max;  // m, start = box: the group fills it on a lattice of its own
+  double box_spacing = 0;  // m, that lattice's (0: 1.1 × the group's largest bead)
+  double box_jitter = -1;  // m, its jitter (< 0: the common lattice's)
   Vec3 initial_velocity;  // m/s
 };
 

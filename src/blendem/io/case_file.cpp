@@ -317,7 +317,7 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   if (grouped) {
     p.groups = groups.groups;
     p.count = c.original_count = groups.count;
-    read_placement(root, p, domain.lo, domain.hi, d_max);
+    read_placement(root, p, domain.lo, domain.hi, groups.largest_in_bed);
     if (auto t = root.subtable("placement"))
       check_lattice_sites(*t, p, "placement");
     else

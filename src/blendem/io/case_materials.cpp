@@ -177,6 +177,14 @@ GroupStart start_of(const std::string& word) {
   return GroupStart::random;
 }
 
+// Jittered by up to ±j in each coordinate, two nearest sites close by up to
+// 2j along a cube edge (cubic) and 2√2·j along a face diagonal (fcc).
+double approach_factor(bool fcc) { return fcc ? std::sqrt(2.0) : 1.0; }
+// 0.05·d, or less where the spacing leaves less room.
+double default_jitter(double spacing, double d, bool fcc) {
+  return std::min(0.05 * d, 0.45 * (spacing - d) / approach_factor(fcc));
+}
+
 // 0: height, 1: x, 2: z; −1 for random and box.
 int layer_axis(GroupStart s) {
   switch (s) {
@@ -212,7 +220,11 @@ BeadGroups read_bead_groups(CaseTable& root, MaterialTable& table) {
     root.fail("particles", "with a [[material]] list give the beads as [[particles]] groups, each naming its "
                            "material (cases/reference.toml)");
   std::optional<double> total_mass;
-  if (auto p = root.subtable("placement")) total_mass = p->optional_quantity("total_mass", dim::mass, positive());
+  bool fcc = false;  // the boxes' lattices are of [placement]'s kind
+  if (auto p = root.subtable("placement")) {
+    total_mass = p->optional_quantity("total_mass", dim::mass, positive());
+    fcc = p->choice("lattice", "cubic", {"cubic", "fcc"}) == "fcc";
+  }
   BeadGroups out;
   std::vector<CaseTable> tables = root.array_of_tables("particles");
   if (tables.empty()) root.fail("", "the case has no [[particles]] groups");
@@ -282,9 +294,23 @@ BeadGroups read_bead_groups(CaseTable& root, MaterialTable& table) {
       g.box_max = t.vector("region_max", dim::length, {});
       if (!(g.box_max.x > g.box_min.x && g.box_max.y > g.box_min.y && g.box_max.z > g.box_min.z))
         t.fail("region_max", "must exceed region_min in x, y and z");
+      for (const ParticleGroup& other : out.groups)
+        if (other.start == GroupStart::box && g.box_min.x < other.box_max.x && other.box_min.x < g.box_max.x &&
+            g.box_min.y < other.box_max.y && other.box_min.y < g.box_max.y && g.box_min.z < other.box_max.z &&
+            other.box_min.z < g.box_max.z)
+          t.fail("region_min", "this group's box overlaps group " + in_quotes(other.name) + "'s");
+      // Its own lattice, for its own beads (filling by size class).
+      const double d = g.sized ? g.size.largest() : m.diameter;
+      g.box_spacing = t.quantity("spacing", dim::length, 1.1 * d, positive());
+      if (g.box_spacing < d) t.fail("spacing", "must be at least the group's largest bead, or beads start overlapping");
+      g.box_jitter = t.quantity("jitter", dim::length, default_jitter(g.box_spacing, d, fcc), non_negative());
+      if (2 * g.box_jitter * approach_factor(fcc) > g.box_spacing - d)
+        t.fail("jitter", std::string("must be below (spacing − the group's largest diameter)/") +
+                             (fcc ? "(2√2) on an fcc lattice" : "2") + ", or beads may overlap");
     } else {
-      for (const char* key : {"region_min", "region_max"})
-        if (t.has(key)) t.fail(key, "is a key of start = \"box\"");
+      for (const char* key : {"region_min", "region_max", "spacing", "jitter"})
+        if (t.has(key))
+          t.fail(key, "is a key of start = \"box\" (the groups in the bed share [placement]'s lattice)");
     }
     if (const int a = layer_axis(g.start); a >= 0) {
       if (axis >= 0 && axis != a)
@@ -297,6 +323,7 @@ BeadGroups read_bead_groups(CaseTable& root, MaterialTable& table) {
     const double lo = g.sized ? g.size.smallest() : m.diameter, hi = g.sized ? g.size.largest() : m.diameter;
     out.smallest = k == 0 ? lo : std::min(out.smallest, lo);
     out.largest = std::max(out.largest, hi);
+    if (g.start != GroupStart::box) out.largest_in_bed = std::max(out.largest_in_bed, hi);
     out.count += g.count;
     volume_sum += static_cast<double>(g.count) * m.diameter * m.diameter * m.diameter;
     table.materials.push_back(m);
@@ -314,6 +341,7 @@ BeadGroups read_bead_groups(CaseTable& root, MaterialTable& table) {
   if (out.count > 50'000'000) root.fail("particles", "the groups hold more than 5·10⁷ beads together");
   if (table.materials.size() > 64) root.fail("particles", "more than 64 groups");
   out.volume_mean = std::cbrt(volume_sum / static_cast<double>(out.count));
+  if (out.largest_in_bed == 0) out.largest_in_bed = out.largest;  // every group in a box
   return out;
 }
 
@@ -322,7 +350,7 @@ void read_placement(CaseTable& root, ParticleSpec& p, Vec3 domain_lo, Vec3 domai
   p.region_min = t ? t->vector("region_min", dim::length, domain_lo) : domain_lo;
   p.region_max = t ? t->vector("region_max", dim::length, domain_hi) : domain_hi;
   p.spacing = 1.1 * largest;
-  p.jitter = 0.05 * largest;
+  p.jitter = default_jitter(p.spacing, largest, false);
   if (!t) return;
   if (!(p.region_max.x > p.region_min.x && p.region_max.y > p.region_min.y && p.region_max.z > p.region_min.z))
     t->fail("region_max", "must exceed region_min in x, y and z");
@@ -330,9 +358,10 @@ void read_placement(CaseTable& root, ParticleSpec& p, Vec3 domain_lo, Vec3 domai
   p.spacing = t->quantity("spacing", dim::length, p.spacing, positive());
   if (p.spacing < largest) t->fail("spacing", "must be at least the largest bead's diameter, or beads start overlapping");
   // By default 0.05·d, or less where the spacing leaves less room.
-  p.jitter = t->quantity("jitter", dim::length, std::min(p.jitter, 0.45 * (p.spacing - largest)), non_negative());
-  if (2 * p.jitter > p.spacing - largest)
-    t->fail("jitter", "must be below (spacing − largest diameter)/2, or beads may overlap");
+  p.jitter = t->quantity("jitter", dim::length, default_jitter(p.spacing, largest, p.fcc), non_negative());
+  if (2 * p.jitter * approach_factor(p.fcc) > p.spacing - largest)
+    t->fail("jitter", std::string("must be below (spacing − largest diameter)/") +
+                          (p.fcc ? "(2√2) on an fcc lattice" : "2") + ", or beads may overlap");
   p.seed = static_cast<std::uint64_t>(t->integer("seed", 1, 0, 1LL << 62));
   t->accept("total_mass");  // read with the groups
   t->finish();

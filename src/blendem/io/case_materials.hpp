@@ -20,6 +20,7 @@ bool has_bead_groups(const CaseTable& root);
 struct BeadGroups {
   std::vector<ParticleGroup> groups;  // group k is of type k
   double smallest = 0, largest = 0;   // m, of any bead
+  double largest_in_bed = 0;          // m, of the groups on the common lattice (not in a box)
   double volume_mean = 0;             // m, (E[d³])^(1/3) over all the beads
   std::size_t count = 0;
 };
