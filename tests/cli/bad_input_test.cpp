@@ -213,7 +213,7 @@ TEST_F(BadCase, FillBedOfAnotherCount) {
   text.replace(text.find("count = 500"), 11, "count = 400");
   std::ofstream(dir / "case.toml") << text;
   const Outcome o = run("run " + (dir / "case.toml").string() + " --out " + (dir / "out").string() + " -q");
-  expect_one_line_error(o, "holds 500 beads; particles.count is 400");
+  expect_one_line_error(o, "holds 500 beads; the case has 400");
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 TEST_F(BadCase, UnknownCommandLineOption) { expect_one_line_error(run("run --frobnicate x.toml"), "frobnicate"); }

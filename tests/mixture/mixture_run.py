@@ -94,6 +94,30 @@ page = open(os.path.join(out, "report.html")).read()
 check("The mixture&#39;s components" in page or "The mixture's components" in page, "the report has the section")
 check(os.path.exists(os.path.join(out, "report", "components.png")), "the components' figure is drawn")
 check("black: fine glass, white: coarse steel" in page, "the pictures colour beads by group")
+# The first snapshot (t = 0, the paddle where a new run starts it) as
+# fill.bed of the same case: each bead keeps its radius and type; a bed of
+# other counts per group is refused in one line.
+data = open(os.path.join(out, "snapshots", snaps[0]), "rb").read()
+text = open(case).read().replace('name = "mixture"', 'name = "mixture_from_bed"')
+text += f'[fill]\nsettle = false\nbed = "{os.path.join(out, "snapshots", snaps[0])}"\n'
+text = text.replace('duration = "0.04 s"', 'duration = "1e-5 s"')
+with open(os.path.join(work, "from_bed.toml"), "w") as f:
+    f.write(text)
+again = os.path.join(work, "from_bed_run")
+subprocess.run([exe, "run", os.path.join(work, "from_bed.toml"), "--out", again, "--force", "--quiet"], check=True,
+               stdout=subprocess.DEVNULL)
+first = open(os.path.join(again, "snapshots", sorted(os.listdir(os.path.join(again, "snapshots")))[0]), "rb").read()
+check(struct.unpack_from(f"<{n}d", first, 40 + 76 * n) == radius, "the bed's radii are kept")
+check(struct.unpack_from(f"<{n}H", first, 40 + 84 * n) == types, "the bed's types are kept")
+check(struct.unpack_from(f"<{3 * n}d", first, 40 + 4 * n) == struct.unpack_from(f"<{3 * n}d", data, 40 + 4 * n),
+      "the bed's positions are kept")
+with open(os.path.join(work, "bad_bed.toml"), "w") as f:
+    f.write(text.replace("count = 600", "count = 500").replace("count = 1200", "count = 1300"))
+bad = subprocess.run([exe, "run", os.path.join(work, "bad_bed.toml"), "--out", os.path.join(work, "bad_bed_run"),
+                      "--force", "--quiet"], capture_output=True, text=True)
+check(bad.returncode == 2 and "beads of group 'fine glass'; the case has 1300" in bad.stderr and
+      bad.stderr.count("\n") == 1, f"a bed of other group counts is refused: {bad.stderr.strip()}")
+
 # The README's two-material example is a valid case.
 readme = open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "README.md")).read()
 section = readme[readme.index("## A mixture: two materials"):]

@@ -69,22 +69,56 @@ void prepare_output(const std::string& dir, bool force) {
   fs::create_directories(fs::path(dir) / "snapshots", ec);
 }
 
+// The smallest and largest diameter of type k's beads in the case.
+std::pair<double, double> size_range(const Case& c, std::size_t k) {
+  if (!c.particles.groups.empty()) {
+    const ParticleGroup& g = c.particles.groups[k];
+    if (g.sized) return {g.size.smallest(), g.size.largest()};
+    const double d = c.model.materials.materials[k].diameter;
+    return {d, d};
+  }
+  if (c.sized) return {c.size.smallest(), c.size.largest()};
+  return {c.original_material.diameter, c.original_material.diameter};
+}
+
 // The beads of fill.bed, a settled bed of the case's original beads: as they
-// are at l = 1, else the coarse bed built in the space they took.
+// are at l = 1, else the coarse bed built in the space they took. A bed of
+// several sizes or groups keeps each bead's radius and type (a version 2
+// snapshot), each within its group's sizes.
 State bed_from_snapshot(const Case& c) {
   const std::string where = c.fill_bed + " (fill.bed of " + c.file + ")";
   const Snapshot bed = read_snapshot(c.fill_bed);
   if (bed.id.size() != c.original_count)
-    throw InputError(where + ": holds " + std::to_string(bed.id.size()) + " beads; particles.count is " +
+    throw InputError(where + ": holds " + std::to_string(bed.id.size()) + " beads; the case has " +
                      std::to_string(c.original_count));
-  const double r = 0.5 * c.original_material.diameter;
-  for (double ri : bed.radius)
-    if (std::abs(ri - r) > 1e-9 * r)
-      throw InputError(where + ": holds beads of radius " + std::to_string(ri * 1e3) + " mm; the case's are " +
-                       std::to_string(r * 1e3) + " mm");
+  const std::size_t types = c.model.materials.count();
+  std::vector<std::size_t> of_type(types, 0);
+  for (std::size_t i = 0; i < bed.id.size(); ++i) {
+    if (bed.type[i] >= types)
+      throw InputError(where + ": holds a bead of type " + std::to_string(bed.type[i]) + "; the case has " +
+                       std::to_string(types) + (types == 1 ? " type" : " groups"));
+    ++of_type[bed.type[i]];
+    const auto [lo, hi] = size_range(c, bed.type[i]);
+    const double d = 2 * bed.radius[i];
+    if (d < lo * (1 - 1e-9) || d > hi * (1 + 1e-9))
+      throw InputError(where + ": holds a bead of diameter " + std::to_string(d * 1e3) + " mm where the case's " +
+                       (lo == hi ? "are " + std::to_string(lo * 1e3) + " mm"
+                                 : "lie in " + std::to_string(lo * 1e3) + " to " + std::to_string(hi * 1e3) + " mm"));
+  }
+  for (std::size_t k = 0; k < c.particles.groups.size(); ++k)
+    if (of_type[k] != c.particles.groups[k].count)
+      throw InputError(where + ": holds " + std::to_string(of_type[k]) + " beads of group '" +
+                       c.particles.groups[k].name + "'; the case has " + std::to_string(c.particles.groups[k].count));
   if (c.coarse_grain == 1) {
     State state;
-    add_particles(state.particles, c.model.materials, 0, bed.position);
+    if (!c.sized && c.particles.groups.empty())  // one size: the material's, exactly as before
+      add_particles(state.particles, c.model.materials, 0, bed.position);
+    else
+      for (std::size_t i = 0; i < bed.id.size(); ++i) {
+        const double d = 2 * bed.radius[i];
+        add_particles(state.particles, c.model.materials, bed.type[i], std::span(&bed.position[i], 1),
+                      std::span(&d, 1));
+      }
     state.particles.velocity = bed.velocity;
     state.particles.angular_velocity = bed.angular_velocity;
     return state;

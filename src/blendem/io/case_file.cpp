@@ -362,12 +362,6 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
     if (t->has("bed")) {
       const std::string bed = t->text("bed", "");
       if (bed.empty()) t->fail("bed", "must name a snapshot file (.bin)");
-      if (grouped)
-        t->fail("bed", "a starting bed takes beads of one material and size; with [[particles]] groups the case "
-                       "places and settles its own");
-      if (c.sized && c.size.kind != SizeKind::fixed)
-        t->fail("bed", "a starting bed takes beads of one size; with a size distribution the case places and settles "
-                       "its own");
       const std::filesystem::path path(bed);
       c.fill_bed = path.is_absolute() ? path.string() : (std::filesystem::path(file).parent_path() / path).string();
     }
