@@ -127,4 +127,13 @@ with open(os.path.join(work, "readme_mixture.toml"), "w") as f:
 checked = subprocess.run([exe, "check", os.path.join(work, "readme_mixture.toml")], capture_output=True, text=True)
 check(checked.returncode == 0 and "bead groups        2" in checked.stdout,
       f"the README's mixture example checks: {checked.stderr.strip()}")
+# A study of the mixture at two speeds: its page sets the components side by side.
+with open(os.path.join(work, "mixture_study.toml"), "w") as f:
+    f.write('name = "mixture_study"\nbase = "mixture.toml"\nthreads = 2\n[matrix]\n'
+            '"simulation.duration" = ["0.02 s", "0.04 s"]\n')
+study = subprocess.run([exe, "study", os.path.join(work, "mixture_study.toml"), "--out", os.path.join(work, "study")],
+                       capture_output=True, text=True)
+check(study.returncode == 0, f"the mixture study runs: {study.stderr[-500:]}")
+check(os.path.exists(os.path.join(work, "study", "report", "study_components.png")),
+      "the study's page draws every case's components")
 check.finish("mixture run: components in mixing.csv, typed snapshots, the report's section")

@@ -8,6 +8,7 @@
 #include "blendem/core/atomic_file.hpp"
 #include "blendem/report/gnuplot.hpp"
 #include "blendem/report/html_page.hpp"
+#include "blendem/report/mixture_report.hpp"
 #include "blendem/report/run_report.hpp"
 
 namespace fs = std::filesystem;
@@ -24,7 +25,31 @@ struct CaseFigures {
   double speed_rpm = 0, torque = NAN, power = NAN;
   std::size_t particles = 0;
   double wall = NAN, rate = NAN;
+  std::vector<ComponentCurve> components;  // a mixture's ([[particles]] groups)
 };
+
+// M and S of every case's components against rotations, side by side.
+void component_figure(HtmlPage& page, const fs::path& fig, const std::vector<CaseFigures>& cases) {
+  PlotPanel m{"Lacey index of each component (p its volume share)", "blade rotations", "M", {}, false,
+              "set yrange [-0.05:1.1]"};
+  PlotPanel seg{"vertical segregation index", "blade rotations", "S", {}, false, "set yrange [-1.05:1.05]"};
+  for (const CaseFigures& c : cases)
+    for (std::size_t k = 0; k < c.components.size(); ++k) {
+      const ComponentCurve& cv = c.components[k];
+      const std::string file = c.name + "_component_" + std::to_string(k) + ".dat";
+      write_plot_data((fig / file).string(), {cv.time, cv.rotations, cv.lacey, cv.segregation});
+      m.lines.push_back({file, "2:3", c.name + ": " + cv.name, "linespoints"});
+      seg.lines.push_back({file, "2:4", c.name + ": " + cv.name, "linespoints"});
+    }
+  if (m.lines.empty()) return;
+  const Figure f{"study_components", {m, seg}, 1500, 520};
+  render_figure(fig.string(), f);
+  page.figure((fig / "study_components.png").string(),
+              "Each case's components against blade rotations: the Lacey index of each against the rest (p its "
+              "volume share) and its vertical segregation index (+1 all on top, −1 all at the bottom; "
+              "docs/ANALYSIS.md).",
+              "study_components.svg");
+}
 
 }  // namespace
 
@@ -49,6 +74,9 @@ std::string write_study_report(const std::string& study_name, const std::string&
     const RunData run = read_run(r.dir);
     const std::vector<double> ratios = mixing_ratios(run.mixing);
     if (!ratios.empty()) c.lacey = lacey_curve(run.mixing, ratios.front());
+    std::vector<std::string> names;
+    for (const ParticleGroup& g : run.run_case.particles.groups) names.push_back(g.name);
+    if (!ratios.empty() && !names.empty()) c.components = component_curves(run.mixing, names, ratios.front());
     c.surface = surface_summary(run.surface);
     const Model& model = run.run_case.model;
     const int b = blade_body(model);
@@ -126,6 +154,7 @@ std::string write_study_report(const std::string& study_name, const std::string&
                                : "The Lacey index of every case against time, per axis.",
                   f.name + ".svg");
     }
+    component_figure(page, fig, cases);
     Figure prof{"study_surface_profiles", {}, 1500, 480};
     PlotPanel px{"surface speed along x (middle of z)", "x (mm)", "speed (m/s)", {}, false, "set yrange [0:*]"};
     PlotPanel pz{"surface speed along z (middle of x)", "z (mm)", "speed (m/s)", {}, false, "set yrange [0:*]"};
@@ -152,7 +181,9 @@ std::string write_study_report(const std::string& study_name, const std::string&
     if (last.empty()) continue;
     if (!heading) page.heading("Mixing states at the end");
     heading = true;
-    page.figure(last.string(), r.name + ": the last snapshot (black below, white above each median plane)");
+    const bool mixture = fs::exists(fs::path(r.dir) / "report" / "components.png");
+    page.figure(last.string(), r.name + (mixture ? ": the last snapshot (each bead in its group's colour)"
+                                                  : ": the last snapshot (black below, white above each median plane)"));
   }
   const std::string html = (fs::path(dir) / "report.html").string();
   write_file_atomically(html, [&](std::ostream& out) { out << page.finish(); });
