@@ -89,6 +89,22 @@ TEST(ComponentMixing, LaceyOfComputedShares) {
   EXPECT_NEAR(m.lacey_std_error, (1.0 / 16) * std::sqrt(2.0 / 3) / (0.25 - 0.25 / 8), 1e-12);
 }
 
+// A cell of one coarse bead holds the solids of eight fine ones: the discard
+// rule goes by volume, so the coarse cells count as the fine ones do (by
+// count, with 7.2 beads the least, only the fine cells would).
+TEST(ComponentMixing, CellsAreKeptByTheirSolidsVolume) {
+  Bed bed;
+  for (int k = 0; k < 6; ++k) bed.add_cell(k, k < 3 ? 8 : 0, 1e-3, k < 3 ? 0 : 1, 2e-3);
+  CellSampling s{{0, 0, 0}, {6 * kSide, kSide, kSide}, kSide, 2e-3};
+  s.keep_fraction = 0.03, s.packing = 1;  // keep 3e-8 m³ of the 1e-6 m³ cell (8 fine beads: 3.35e-8)
+  const CellIndices m =
+      component_indices(count_component_cells(bed.position, bed.radius, bed.type, 2, s), 1, s);
+  EXPECT_EQ(m.cells_kept, 6u);
+  EXPECT_NEAR(m.lacey, 0.0, 1e-12);
+  s.keep_fraction = 0.04;  // 4e-8 m³: none
+  EXPECT_EQ(component_indices(count_component_cells(bed.position, bed.radius, bed.type, 2, s), 1, s).cells_kept, 0u);
+}
+
 TEST(ComponentMixing, OneComponentOrNoneIsUndefined) {
   Bed bed;
   for (int k = 0; k < 3; ++k) bed.add_cell(k, 5, 1e-3, 0, 1e-3);

@@ -26,6 +26,7 @@ ComponentCells count_component_cells(const std::vector<Vec3>& positions, const s
   double r_max = 0;
   for (double r : radius) r_max = std::max(r_max, r);
   const double quantum = r_max > 0 ? 4294967296.0 / (r_max * r_max * r_max) : 0;  // 2³² for the largest bead
+  out.quantum = quantum;
   // Per thread: [count | volume | volume per component] × cells.
   std::vector<std::vector<std::uint64_t>> partial;
 #pragma omp parallel
@@ -71,12 +72,12 @@ CellIndices component_indices(const ComponentCells& cells, std::size_t k, const 
   if (k >= cells.components || cells.volume_all == 0 || cells.volume_of[k] == 0 ||
       cells.volume_of[k] == cells.volume_all)
     return r;  // nothing to mix
-  const double close_packed = s.packing * s.side * s.side * s.side / (kPi * s.diameter * s.diameter * s.diameter / 6);
-  const double keep = s.keep_fraction * close_packed;
+  // The kept cells' least solids volume, in the quanta of r³: V = (4π/3)·r³.
+  const double keep = s.keep_fraction * s.packing * s.side * s.side * s.side * cells.quantum * 3 / (4 * kPi);
   r.y = static_cast<double>(cells.volume_of[k]) / static_cast<double>(cells.volume_all);
   double sum_sq = 0, beads = 0;
   for (std::size_t c = 0; c < r.cells_total; ++c) {
-    if (cells.count[c] == 0 || cells.count[c] < keep) continue;
+    if (cells.count[c] == 0 || static_cast<double>(cells.volume[c]) < keep) continue;
     const double yi = static_cast<double>(cells.component_volume[k * r.cells_total + c]) /
                       static_cast<double>(cells.volume[c]);
     sum_sq += (yi - r.y) * (yi - r.y);

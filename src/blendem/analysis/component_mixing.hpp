@@ -19,6 +19,7 @@ struct ComponentCells {
   std::vector<std::uint64_t> component_volume;  // [component·cells + cell]
   std::uint64_t volume_all = 0;                 // of the beads in the box
   std::vector<std::uint64_t> volume_of;         // [component], in the box
+  double quantum = 0;                           // quanta per m³ of r³
 };
 ComponentCells count_component_cells(const std::vector<Vec3>& positions, const std::vector<double>& radius,
                                      const std::vector<std::uint16_t>& type, std::size_t components,
@@ -26,7 +27,10 @@ ComponentCells count_component_cells(const std::vector<Vec3>& positions, const s
 
 // The Lacey index (and its siblings) of component `c` against the rest: a
 // cell's share is its volume share of c, p (CellIndices::y) the box's;
-// σ_r² = p(1 − p)/n̄ with n̄ the kept cells' mean bead count. unlike_contacts
+// σ_r² = p(1 − p)/n̄ with n̄ the kept cells' mean bead count. A cell counts
+// when its beads' volume is at least keep_fraction × packing of its own (for
+// beads of one size, the count rule of cell_indices): by count, cells of
+// coarse beads alone would be dropped and the index inflated. unlike_contacts
 // is not defined here.
 CellIndices component_indices(const ComponentCells& cells, std::size_t c, const CellSampling& s);
 

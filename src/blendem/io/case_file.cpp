@@ -14,6 +14,7 @@
 #include "blendem/geometry/mesh_shapes.hpp"
 #include "blendem/io/cache_dir.hpp"
 #include "blendem/io/case_table.hpp"
+#include "blendem/io/case_groups.hpp"
 #include "blendem/io/case_materials.hpp"
 #include "blendem/io/case_sizes.hpp"
 #include "blendem/io/case_walls.hpp"

@@ -1,11 +1,11 @@
 #pragma once
 // The beads' materials in a case file: the single [material] table, or the
 // [[material]] list with [contact] (the laws every pair shares) and
-// [[interaction]] (values calibrated for a pair), and the [[particles]]
-// groups of beads of those materials. cases/reference.toml lists the keys.
+// [[interaction]] (values calibrated for a pair). The groups of beads made of
+// them are io/case_groups.hpp's. cases/reference.toml lists the keys.
+#include <string>
 #include <vector>
 
-#include "blendem/fill/placement.hpp"
 #include "blendem/io/case_table.hpp"
 #include "blendem/particles/material.hpp"
 
@@ -14,23 +14,16 @@ namespace blendem {
 // [material]: one material, with the laws' switches in the same table.
 Material read_material(CaseTable& t, MaterialTable& table);
 
-// Whether the case gives its beads as groups ([[material]] or [[particles]]).
-bool has_bead_groups(const CaseTable& root);
+// The materials of a case of groups: [[material]] with [contact] (the
+// switches into `table`), or one [material] (its laws in it), or none
+// (Table 1's glass).
+std::vector<Material> read_material_list(CaseTable& root, MaterialTable& table);
+// [[interaction]]: into table.interactions, naming table.wall_materials.
+void read_interactions(CaseTable& root, MaterialTable& table);
 
-struct BeadGroups {
-  std::vector<ParticleGroup> groups;  // group k is of type k
-  double smallest = 0, largest = 0;   // m, of any bead
-  double largest_in_bed = 0;          // m, of the groups on the common lattice (not in a box)
-  double volume_mean = 0;             // m, (E[d³])^(1/3) over all the beads
-  std::size_t count = 0;
-};
-
-// [contact], [[material]], [[interaction]] and [[particles]]: fills `table`
-// with one material per group (its diameter the group's volume-mean) and its
-// wall materials (every [[material]]).
-BeadGroups read_bead_groups(CaseTable& root, MaterialTable& table);
-
-// [placement]: the lattice the groups share, its region by default the domain.
-void read_placement(CaseTable& root, ParticleSpec& spec, Vec3 domain_lo, Vec3 domain_hi, double largest);
+// 'a', 'b', ... for messages.
+std::string names_of(const std::vector<Material>& list);
+// The index of the material `name`, or a failure on `key` naming the known ones.
+int material_index(CaseTable& t, const std::string& key, const std::string& name, const std::vector<Material>& list);
 
 }  // namespace blendem
