@@ -14,7 +14,8 @@
 Each snapshot at or after --from seconds is a row; the last line gives the
 medians over them.
 
-usage: tools/drum_analysis.py RUN_DIR [--from SECONDS] [--names fine,coarse]
+usage: tools/drum_analysis.py RUN_DIR [--from SECONDS] [--names coarse,fine]
+(numpy: Debian's python3-numpy, in packages.txt; run it with /usr/bin/python3)
 """
 import argparse
 import glob

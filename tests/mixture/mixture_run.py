@@ -127,6 +127,13 @@ with open(os.path.join(work, "readme_mixture.toml"), "w") as f:
 checked = subprocess.run([exe, "check", os.path.join(work, "readme_mixture.toml")], capture_output=True, text=True)
 check(checked.returncode == 0 and "bead groups        2" in checked.stdout,
       f"the README's mixture example checks: {checked.stderr.strip()}")
+# The shipped mixture cases are valid.
+cases = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "cases")
+for name in ("segregation/size.toml", "segregation/density.toml", "drum/drum.toml"):
+    checked = subprocess.run([exe, "check", os.path.join(cases, name)], capture_output=True, text=True)
+    check(checked.returncode == 0 and "bead groups        2" in checked.stdout,
+          f"cases/{name} checks: {checked.stderr.strip()[-300:]}")
+
 # A study of the mixture at two speeds: its page sets the components side by side.
 with open(os.path.join(work, "mixture_study.toml"), "w") as f:
     f.write('name = "mixture_study"\nbase = "mixture.toml"\nthreads = 2\n[matrix]\n'
