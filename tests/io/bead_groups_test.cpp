@@ -259,3 +259,29 @@ TEST(BeadGroups, ARandomTracerSpreadsThroughALayeredBed) {
 
 }  // namespace
 }  // namespace blendem
+
+namespace blendem {
+namespace {
+
+// The default mixer leaves 1 mm between the ribbons' ends and the end walls:
+// 1.5 mm beads are wider, a 100 mm pitch's 11 mm gap is not; `run` warns of
+// each gap narrower than the largest bead, by name.
+TEST(BeadGroups, AMixerGapNarrowerThanTheLargestBeadIsNamed) {
+  CaseLoadOptions options;
+  options.bake = false;
+  const std::string groups = "[[particles]]\ncount = 10\ndiameter = \"1.5 mm\"\n[[particles]]\nname = \"big\"\n"
+                             "count = 10\ndiameter = \"6 mm\"\n";
+  const Case c = load_case_text(groups + "[mixer]\ntype = \"ribbon_mixer\"\n", "mixer.toml", options);
+  const std::vector<std::string> warnings = clearance_warnings(c);
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_NE(warnings[0].find("'ribbon ends to the end walls' is 1 mm, narrower than the largest bead (6 mm)"),
+            std::string::npos)
+      << warnings[0];
+  const Case wide = load_case_text(groups.substr(0, groups.find("[[particles]]\nname")) +
+                                       "[mixer]\ntype = \"ribbon_mixer\"\npitch = \"100 mm\"\n",
+                                   "mixer.toml", options);
+  EXPECT_TRUE(clearance_warnings(wide).empty());
+}
+
+}  // namespace
+}  // namespace blendem

@@ -134,11 +134,7 @@ RunSetup start_new(const RunOptions& options) {
   RunSetup s;
   s.run_case = load_case(options.case_file);
   check_memory_fits(s.run_case);
-  for (const Clearance& g : s.run_case.mixer_clearances)
-    if (g.gap < s.run_case.largest_diameter)
-      spdlog::warn("{}: [mixer]: the gap '{}' is {:.3g} mm, narrower than the largest bead ({:.3g} mm): a bead the "
-                   "blade sweeps into it is pinched (docs/GUARDS.md)",
-                   options.case_file, g.what, g.gap * 1e3, s.run_case.largest_diameter * 1e3);
+  for (const std::string& w : clearance_warnings(s.run_case)) spdlog::warn("{}: {}", options.case_file, w);
   s.out_dir = options.out_dir.empty() ? (fs::path("out") / s.run_case.name).string() : options.out_dir;
   if (!s.run_case.fill_bed.empty()) {
     s.state = bed_from_snapshot(s.run_case);

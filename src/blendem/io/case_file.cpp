@@ -162,6 +162,19 @@ void read_particles(CaseTable& root, Case& c, const Bounds& domain, double d_max
 
 }  // namespace
 
+std::vector<std::string> clearance_warnings(const Case& c) {
+  std::vector<std::string> out;
+  for (const Clearance& g : c.mixer_clearances)
+    if (g.gap < c.largest_diameter) {
+      std::ostringstream line;
+      line.precision(3);
+      line << "[mixer]: the gap '" << g.what << "' is " << g.gap * 1e3 << " mm, narrower than the largest bead ("
+           << c.largest_diameter * 1e3 << " mm): a bead the blade sweeps into it is pinched (docs/GUARDS.md)";
+      out.push_back(line.str());
+    }
+  return out;
+}
+
 Case load_case(const std::string& file, const CaseLoadOptions& options) {
   return load_case_text(read_case_bytes(file), file, options);
 }

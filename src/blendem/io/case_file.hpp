@@ -63,6 +63,10 @@ struct CaseLoadOptions {
   bool bake = true;             // false: leave mesh grids unbaked (a report reads the case, never steps it)
 };
 
+// One line for each gap of the mixer narrower than the largest bead (a bead
+// the blade sweeps into it is pinched): `run` logs them as warnings.
+std::vector<std::string> clearance_warnings(const Case& c);
+
 // Reads and checks `file`; throws InputError naming file, line and key.
 Case load_case(const std::string& file, const CaseLoadOptions& options = {});
 // The same for the text of a case; `file` names it in messages, and relative
