@@ -75,6 +75,19 @@ struct Report {
         {"duration (s)", format_number(c.duration)},
         {"status", text_of(run.summary, "status")},
     };
+    if (!c.particles.groups.empty()) {  // a mixture: its groups, each in "The mixture's components"
+      std::string groups;
+      for (const ParticleGroup& g : c.particles.groups) {
+        const Material& gm = model.materials.materials[g.type];
+        groups += (groups.empty() ? "" : "; ") + g.name + " (" + gm.name + ", " + format_number(gm.diameter * 1e3) +
+                  " mm)";
+      }
+      rows.erase(rows.begin() + 2, rows.begin() + 6);
+      rows.insert(rows.begin() + 2, {"groups", groups});
+      rows.insert(rows.begin() + 3,
+                  {"contact law", model.materials.contact_model == ContactModel::hertz_mindlin ? "Hertz–Mindlin"
+                                                                                              : "linear"});
+    }
     if (c.coarse_grain != 1)
       rows.insert(rows.begin() + 1,
                   {"coarse grain", "l = " + format_number(c.coarse_grain) + ": each bead stands for " +
