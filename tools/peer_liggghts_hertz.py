@@ -12,7 +12,8 @@ blendem from it as fill.bed, LIGGGHTS from a data file of the same beads
 gravity. Compared after each of --at steps: every bead's contact force and
 torque (blendem's from its checkpoint, float64; LIGGGHTS's dumped at 17
 digits, its gravity m·g taken off), as the largest difference over the
-largest force, and the beads' kinetic energy.
+largest force, the beads' kinetic energy, and the walls' vertical force on
+the beads (the bed's load on the box).
 
 LIGGGHTS is not one of blendem's dependencies: Debian 12 has it as a package
 (`apt-get install liggghts`, 3.8.0), which this tool does not install.
@@ -90,16 +91,23 @@ pair_style gran model hertz tangential history
 pair_coeff * *
 timestep {dt}
 fix grav all gravity 9.81 vector 0 -1 0
-fix w1 all wall/gran model hertz tangential history primitive type 1 xplane 0.0
-fix w2 all wall/gran model hertz tangential history primitive type 1 xplane {bx}
-fix w3 all wall/gran model hertz tangential history primitive type 1 yplane 0.0
-fix w4 all wall/gran model hertz tangential history primitive type 1 yplane {by}
-fix w5 all wall/gran model hertz tangential history primitive type 1 zplane 0.0
-fix w6 all wall/gran model hertz tangential history primitive type 1 zplane {bz}
+fix w1 all wall/gran model hertz tangential history primitive type 1 xplane 0.0 store_force yes
+fix w2 all wall/gran model hertz tangential history primitive type 1 xplane {bx} store_force yes
+fix w3 all wall/gran model hertz tangential history primitive type 1 yplane 0.0 store_force yes
+fix w4 all wall/gran model hertz tangential history primitive type 1 yplane {by} store_force yes
+fix w5 all wall/gran model hertz tangential history primitive type 1 zplane 0.0 store_force yes
+fix w6 all wall/gran model hertz tangential history primitive type 1 zplane {bz} store_force yes
 fix integr all nve/sphere
 compute ke all ke
 compute rke all erotate/sphere
-thermo_style custom step c_ke c_rke
+compute w1 all reduce sum f_force_w1[2]
+compute w2 all reduce sum f_force_w2[2]
+compute w3 all reduce sum f_force_w3[2]
+compute w4 all reduce sum f_force_w4[2]
+compute w5 all reduce sum f_force_w5[2]
+compute w6 all reduce sum f_force_w6[2]
+variable load equal c_w1+c_w2+c_w3+c_w4+c_w5+c_w6
+thermo_style custom step c_ke c_rke v_load
 thermo_modify format float %.17g
 {runs}
 """
@@ -214,14 +222,16 @@ def main():
         fail("liggghts failed:\n" + (out.stdout + out.stderr)[-3000:])
     print(f"{n} beads of 1.6–2.4 mm, piled for {args.pile} s, then from rest; Hertz–Mindlin E = {E:g} Pa, "
           f"ν = {NU}, e = {E_REST}, μ = {args.friction}")
-    # LIGGGHTS's kinetic energy (translation + rotation) at the end of each run.
-    energies, lines = [], out.stdout.splitlines()
+    # LIGGGHTS's kinetic energy (translation + rotation) and the walls' vertical
+    # force on the beads at the end of each run.
+    energies, loads, lines = [], [], out.stdout.splitlines()
     for k, line in enumerate(lines):
         if line.startswith("Loop time of"):
             last = lines[k - 1].split()
             energies.append(float(last[1]) + float(last[2]))
+            loads.append(float(last[3]))
     print("steps  beads  largest |F| (N)  max |ΔF|/max|F|  median |ΔF|/|F|  max |ΔT|/max|T|  "
-          "kinetic energy (J): blendem, LIGGGHTS")
+          "kinetic energy (J): blendem, LIGGGHTS  the walls' vertical load (N): blendem, LIGGGHTS")
     for s in steps:
         rows = [l.split() for l in open(os.path.join(work, f"forces_{s}.txt")).read().splitlines()[9:]]
         worst_f = worst_t = largest_f = largest_t = 0.0
@@ -239,10 +249,13 @@ def main():
                 relative.append(df / math.hypot(*f_b))
         relative.sort()
         series = open(os.path.join(work, f"from_{s}", "series.csv")).read().splitlines()
-        ke = float(series[-1].split(",")[series[0].split(",").index("kinetic_energy_J")])
+        head = series[0].split(",")
+        ke = float(series[-1].split(",")[head.index("kinetic_energy_J")])
+        # blendem's is the beads' force on the box; LIGGGHTS's the walls' on the beads.
+        load = -float(series[-1].split(",")[head.index("box_force_y_N")])
         print(f"{s:5d}  {len(rows):5d}  {largest_f:15.6g}  {worst_f / largest_f:16.3g}  "
               f"{relative[len(relative) // 2]:16.3g}  {worst_t / max(largest_t, 1e-300):15.3g}  "
-              f"{ke:.6g}, {energies[steps.index(s)]:.6g}")
+              f"{ke:.6g}, {energies[steps.index(s)]:.6g}  {load:.6g}, {loads[steps.index(s)]:.6g}")
     if not args.keep:
         shutil.rmtree(work)
     else:
