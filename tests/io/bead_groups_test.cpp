@@ -272,7 +272,7 @@ TEST(BeadGroups, AMixerGapNarrowerThanTheLargestBeadIsNamed) {
   const std::string groups = "[[particles]]\ncount = 10\ndiameter = \"1.5 mm\"\n[[particles]]\nname = \"big\"\n"
                              "count = 10\ndiameter = \"6 mm\"\n";
   const Case c = load_case_text(groups + "[mixer]\ntype = \"ribbon_mixer\"\n", "mixer.toml", options);
-  const std::vector<std::string> warnings = clearance_warnings(c);
+  const std::vector<std::string> warnings = case_warnings(c);
   ASSERT_FALSE(warnings.empty());
   EXPECT_NE(warnings[0].find("'ribbon ends to the end walls' is 1 mm, narrower than the largest bead (6 mm)"),
             std::string::npos)
@@ -280,7 +280,24 @@ TEST(BeadGroups, AMixerGapNarrowerThanTheLargestBeadIsNamed) {
   const Case wide = load_case_text(groups.substr(0, groups.find("[[particles]]\nname")) +
                                        "[mixer]\ntype = \"ribbon_mixer\"\npitch = \"100 mm\"\n",
                                    "mixer.toml", options);
-  EXPECT_TRUE(clearance_warnings(wide).empty());
+  EXPECT_TRUE(case_warnings(wide).empty());
+}
+
+// [particles] on an fcc lattice with the default jitter (0.05·d at 1.1·d):
+// 2√2·0.05·d exceeds the 0.1·d gap, the sites can close by 4% of d.
+TEST(BeadGroups, AnFccJitterThatLetsBeadsOverlapIsNamed) {
+  CaseLoadOptions options;
+  options.bake = false;
+  const std::string box = "[[body]]\ncontainer = true\n  [[body.shape]]\n  type = \"box_interior\"\n  min = [0, 0, 0]\n"
+                          "  max = [0.02, 0.02, 0.02]\n";
+  const Case fcc = load_case_text("[particles]\ncount = 10\nlattice = \"fcc\"\n" + box, "fcc.toml", options);
+  const std::vector<std::string> warnings = case_warnings(fcc);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("overlap by up to 4.14% of d"), std::string::npos) << warnings[0];
+  const Case small = load_case_text("[particles]\ncount = 10\nlattice = \"fcc\"\njitter = \"0.05 mm\"\n" + box,
+                                    "fcc.toml", options);
+  EXPECT_TRUE(case_warnings(small).empty());
+  EXPECT_TRUE(case_warnings(load_case_text("[particles]\ncount = 10\n" + box, "cubic.toml", options)).empty());
 }
 
 }  // namespace

@@ -134,7 +134,7 @@ RunSetup start_new(const RunOptions& options) {
   RunSetup s;
   s.run_case = load_case(options.case_file);
   check_memory_fits(s.run_case);
-  for (const std::string& w : clearance_warnings(s.run_case)) spdlog::warn("{}: {}", options.case_file, w);
+  for (const std::string& w : case_warnings(s.run_case)) spdlog::warn("{}: {}", options.case_file, w);
   s.out_dir = options.out_dir.empty() ? (fs::path("out") / s.run_case.name).string() : options.out_dir;
   if (!s.run_case.fill_bed.empty()) {
     s.state = bed_from_snapshot(s.run_case);

@@ -162,7 +162,7 @@ void read_particles(CaseTable& root, Case& c, const Bounds& domain, double d_max
 
 }  // namespace
 
-std::vector<std::string> clearance_warnings(const Case& c) {
+std::vector<std::string> case_warnings(const Case& c) {
   std::vector<std::string> out;
   for (const Clearance& g : c.mixer_clearances)
     if (g.gap < c.largest_diameter) {
@@ -172,6 +172,17 @@ std::vector<std::string> clearance_warnings(const Case& c) {
            << c.largest_diameter * 1e3 << " mm): a bead the blade sweeps into it is pinched (docs/GUARDS.md)";
       out.push_back(line.str());
     }
+  const ParticleSpec& p = c.particles;
+  const double gap = p.spacing - c.largest_diameter;
+  if (p.groups.empty() && p.fcc && 2 * std::sqrt(2.0) * p.jitter > gap) {
+    std::ostringstream line;
+    line.precision(3);
+    line << "[particles]: on the fcc lattice a jitter of " << p.jitter * 1e3 << " mm lets nearest beads overlap by up to "
+         << 100 * (2 * std::sqrt(2.0) * p.jitter - gap) / c.largest_diameter
+         << "% of d at placement (below (spacing − d)/(2√2) = " << gap / (2 * std::sqrt(2.0)) * 1e3
+         << " mm they cannot)";
+    out.push_back(line.str());
+  }
   return out;
 }
 

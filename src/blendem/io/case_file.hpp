@@ -63,9 +63,12 @@ struct CaseLoadOptions {
   bool bake = true;             // false: leave mesh grids unbaked (a report reads the case, never steps it)
 };
 
-// One line for each gap of the mixer narrower than the largest bead (a bead
-// the blade sweeps into it is pinched): `run` logs them as warnings.
-std::vector<std::string> clearance_warnings(const Case& c);
+// What a valid case may still get wrong, a line each, which `run` logs as
+// warnings: each gap of the mixer narrower than the largest bead (a bead the
+// blade sweeps into it is pinched), and an fcc lattice of [particles] whose
+// jitter lets nearest sites close by more than their gap (2√2·jitter along a
+// face diagonal; the check of the key allows 2·jitter).
+std::vector<std::string> case_warnings(const Case& c);
 
 // Reads and checks `file`; throws InputError naming file, line and key.
 Case load_case(const std::string& file, const CaseLoadOptions& options = {});
