@@ -15,6 +15,10 @@ digits, its gravity m·g taken off), as the largest difference over the
 largest force, the beads' kinetic energy, and the walls' vertical force on
 the beads (the bed's load on the box).
 
+blendem's tangential formulation is LAMMPS's, not LIGGGHTS 3.x's; with
+--blendem a scratch build of tools/liggghts_tangential.patch (LIGGGHTS's three
+choices) agrees to round-off (BENCHMARKS.md).
+
 LIGGGHTS is not one of blendem's dependencies: Debian 12 has it as a package
 (`apt-get install liggghts`, 3.8.0), which this tool does not install.
 
@@ -208,28 +212,29 @@ def main():
         f.write(f"0 {BOX[0]} xlo xhi\n0 {BOX[1]} ylo yhi\n0 {BOX[2]} zlo zhi\n\nAtoms\n\n")
         for k in range(n):
             f.write(f"{k + 1} 1 {2 * radius[k]!r} {RHO!r} {pos[3 * k]!r} {pos[3 * k + 1]!r} {pos[3 * k + 2]!r}\n")
-    runs, done = [], 0
+    # One LIGGGHTS run from the data file for each comparison step: a second
+    # `run` would begin with a setup that recomputes the forces at full-step
+    # velocities without advancing the springs, and so step differently.
+    energies, loads = [], []
     for s in steps:
-        runs.append(f"run {s - done}")
-        runs.append(f'write_dump all custom forces_{s}.txt id fx fy fz tqx tqy tqz modify sort id '
-                    f'format "%d{" %.17g" * 6}"')
-        done = s
-    with open(os.path.join(work, "in.hertz"), "w") as f:
-        f.write(DECK.format(dt=DT, runs="\n".join(runs), **values))
-    out = subprocess.run(["liggghts", "-in", "in.hertz", "-log", "none", "-nocite"], cwd=work, capture_output=True,
-                         text=True)
-    if out.returncode != 0:
-        fail("liggghts failed:\n" + (out.stdout + out.stderr)[-3000:])
+        deck = os.path.join(work, f"in.hertz_{s}")
+        dump = (f'write_dump all custom forces_{s}.txt id fx fy fz tqx tqy tqz modify sort id '
+                f'format "%d{" %.17g" * 6}"')
+        with open(deck, "w") as f:
+            f.write(DECK.format(dt=DT, runs=f"run {s}\n{dump}", **values))
+        out = subprocess.run(["liggghts", "-in", deck, "-log", "none", "-nocite"], cwd=work, capture_output=True,
+                             text=True)
+        if out.returncode != 0:
+            fail("liggghts failed:\n" + (out.stdout + out.stderr)[-3000:])
+        # The kinetic energy (translation + rotation) and the walls' vertical force on the beads at the end.
+        lines = out.stdout.splitlines()
+        for k, line in enumerate(lines):
+            if line.startswith("Loop time of"):
+                last = lines[k - 1].split()
+                energies.append(float(last[1]) + float(last[2]))
+                loads.append(float(last[3]))
     print(f"{n} beads of 1.6–2.4 mm, piled for {args.pile} s, then from rest; Hertz–Mindlin E = {E:g} Pa, "
           f"ν = {NU}, e = {E_REST}, μ = {args.friction}")
-    # LIGGGHTS's kinetic energy (translation + rotation) and the walls' vertical
-    # force on the beads at the end of each run.
-    energies, loads, lines = [], [], out.stdout.splitlines()
-    for k, line in enumerate(lines):
-        if line.startswith("Loop time of"):
-            last = lines[k - 1].split()
-            energies.append(float(last[1]) + float(last[2]))
-            loads.append(float(last[3]))
     print("steps  beads  largest |F| (N)  max |ΔF|/max|F|  median |ΔF|/|F|  max |ΔT|/max|T|  "
           "kinetic energy (J): blendem, LIGGGHTS  the walls' vertical load (N): blendem, LIGGGHTS")
     for s in steps:
