@@ -10,6 +10,7 @@ by group.
 usage: mixture_run.py BLENDEM_EXE WORK_DIR
 """
 import csv
+import json
 import os
 import struct
 import subprocess
@@ -77,6 +78,15 @@ for a, b in zip(fine, coarse):
 check(float(fine[0]["segregation"]) == -1.0, f"the bottom group starts at S = −1: {fine[0]['segregation']}")
 check(float(coarse[0]["segregation"]) == 1.0, f"the top group starts at S = +1: {coarse[0]['segregation']}")
 check(all(r["fraction"] == "" for r in rows if r["axis"] in ("x", "y", "z", "mean")), "median rows leave p empty")
+
+# summary.json repeats mixing.csv's last rows, the components' among them.
+summary = json.load(open(os.path.join(out, "summary.json")))
+last = summary.get("mixing", {})
+named = {r["axis"]: r for r in last.get("rows", [])}
+check(last.get("time_s") == 0.04 and set(named) >= {"x", "y", "z", "mean", "fine glass", "coarse steel"},
+      f"summary.json's mixing holds the last rows: {sorted(named)}")
+check(abs(named.get("fine glass", {}).get("fraction", 0) - p) < 1e-7 and "segregation" in named.get("fine glass", {}),
+      "with each component's share and segregation index")
 
 # The last snapshot: version 2, a type per bead, 1200 of type 0 and 600 of type 1.
 snaps = sorted(os.listdir(os.path.join(out, "snapshots")))

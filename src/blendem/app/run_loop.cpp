@@ -30,6 +30,7 @@
 #include "blendem/io/vtk_output.hpp"
 #include "blendem/io/time_series.hpp"
 #include "blendem/integrate/leaks.hpp"
+#include "blendem/report/csv_table.hpp"
 
 namespace fs = std::filesystem;
 
@@ -88,6 +89,36 @@ std::string snapshot_name(std::uint64_t step) {
   return buf;
 }
 
+// mixing.csv's rows of its last time (each axis, component and ratio), or null
+// without any: what a script wants of the indices without parsing the file.
+nlohmann::json last_mixing_rows(const std::string& out_dir) {
+  const std::filesystem::path file = std::filesystem::path(out_dir) / "mixing.csv";
+  if (!std::filesystem::exists(file)) return nullptr;
+  CsvTable t;
+  try {
+    t = read_csv(file.string());
+  } catch (const std::exception&) {
+    return nullptr;  // the summary is written whatever the series hold
+  }
+  const int c_time = t.column("time_s");
+  if (t.rows.empty() || c_time < 0) return nullptr;
+  const double last = t.rows.back()[static_cast<std::size_t>(c_time)];
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    if (t.rows[i][static_cast<std::size_t>(c_time)] != last) continue;
+    nlohmann::json r;
+    for (std::size_t c = 0; c < t.header.size(); ++c) {
+      if (t.header[c] == "time_s") continue;
+      if (t.header[c] == "axis")
+        r["axis"] = t.text[i][c];
+      else if (std::isfinite(t.rows[i][c]))
+        r[t.header[c]] = t.rows[i][c];
+    }
+    rows.push_back(r);
+  }
+  return {{"time_s", last}, {"rows", rows}};
+}
+
 nlohmann::json summary_of(const RunSetup& s, const std::string& status, const std::string& failure, double wall,
                           std::uint64_t steps_this_session, std::size_t leaks, double core_share) {
   const Model& model = s.run_case.model;
@@ -120,6 +151,7 @@ nlohmann::json summary_of(const RunSetup& s, const std::string& status, const st
   }
   if (!failure.empty()) j["failure"] = failure;
   if (!s.fill.is_null()) j["fill"] = s.fill;
+  if (nlohmann::json m = last_mixing_rows(s.out_dir); !m.is_null()) j["mixing"] = m;
   for (int p = 0; p < kPhaseCount; ++p) j["phase_seconds"][kPhaseNames[p]] = state.work.timers.seconds[p];
   for (std::size_t b = 0; b < model.bodies.size() && b < state.loads.size(); ++b) {
     const BodyLoad& l = state.loads[b];
