@@ -15,10 +15,8 @@ ComponentCells count_component_cells(const std::vector<Vec3>& positions, const s
                                      const CellSampling& s) {
   const std::size_t n = positions.size();
   if (radius.size() != n || type.size() != n) throw std::invalid_argument("component cells: one radius and type a bead");
-  if (!(s.side > 0) || !(s.diameter > 0)) throw std::invalid_argument("component cells: side and diameter must be > 0");
-  const Vec3 extent = s.hi - s.lo;
-  const long nx = static_cast<long>(std::ceil(extent.x / s.side)), ny = static_cast<long>(std::ceil(extent.y / s.side));
-  const long nz = static_cast<long>(std::ceil(extent.z / s.side));
+  const CellGridDims g = dims_of(s);
+  const long nx = g.nx, ny = g.ny, nz = g.nz;
   ComponentCells out;
   out.cells_total = static_cast<std::size_t>(nx * ny * nz);
   out.components = components;
@@ -88,29 +86,39 @@ CellIndices component_indices(const ComponentCells& cells, std::size_t k, const 
   return r;
 }
 
-double vertical_segregation(const std::vector<double>& height, const std::vector<std::uint16_t>& type,
-                            std::size_t c) {
+std::vector<double> vertical_segregations(const std::vector<double>& height, const std::vector<std::uint16_t>& type,
+                                          std::size_t components) {
   const std::size_t n = height.size();
   if (type.size() != n) throw std::invalid_argument("vertical_segregation: one type a bead");
-  double sum_all = 0, sum_c = 0;
-  std::size_t n_c = 0;
+  double sum_all = 0;
+  std::vector<double> sum_c(components, 0);
+  std::vector<std::size_t> n_c(components, 0);
   for (std::size_t i = 0; i < n; ++i) {
     sum_all += height[i];
-    if (type[i] == c) sum_c += height[i], ++n_c;
+    if (type[i] < components) sum_c[type[i]] += height[i], ++n_c[type[i]];
   }
-  if (n_c == 0 || n_c == n) return NAN;
-  const double mean_all = sum_all / n, mean_c = sum_c / n_c;
   std::vector<double> sorted(height);
   std::sort(sorted.begin(), sorted.end());
-  // The mean height of the n_c highest (or lowest) beads: c's most segregated place.
-  double extreme = 0;
-  if (mean_c >= mean_all)
-    for (std::size_t i = n - n_c; i < n; ++i) extreme += sorted[i];
-  else
-    for (std::size_t i = 0; i < n_c; ++i) extreme += sorted[i];
-  extreme /= n_c;
-  const double span = std::abs(extreme - mean_all);
-  return span > 0 ? (mean_c - mean_all) / span : 0;
+  std::vector<double> out(components, NAN);
+  for (std::size_t c = 0; c < components; ++c) {
+    if (n_c[c] == 0 || n_c[c] == n) continue;
+    const double mean_all = sum_all / n, mean_c = sum_c[c] / n_c[c];
+    // The mean height of the n_c highest (or lowest) beads: c's most segregated place.
+    double extreme = 0;
+    if (mean_c >= mean_all)
+      for (std::size_t i = n - n_c[c]; i < n; ++i) extreme += sorted[i];
+    else
+      for (std::size_t i = 0; i < n_c[c]; ++i) extreme += sorted[i];
+    extreme /= n_c[c];
+    const double span = std::abs(extreme - mean_all);
+    out[c] = span > 0 ? (mean_c - mean_all) / span : 0;
+  }
+  return out;
+}
+
+double vertical_segregation(const std::vector<double>& height, const std::vector<std::uint16_t>& type,
+                            std::size_t c) {
+  return vertical_segregations(height, type, c + 1)[c];
 }
 
 }  // namespace blendem

@@ -41,5 +41,8 @@ CellIndices component_indices(const ComponentCells& cells, std::size_t c, const 
 // NaN when c has no beads or every bead.
 double vertical_segregation(const std::vector<double>& height, const std::vector<std::uint16_t>& type,
                             std::size_t c);
+// The same for components 0 … components − 1, the heights sorted once.
+std::vector<double> vertical_segregations(const std::vector<double>& height, const std::vector<std::uint16_t>& type,
+                                          std::size_t components);
 
 }  // namespace blendem

@@ -64,13 +64,13 @@ std::vector<MixingRow> mixing_rows(const Model& model, const State& state, const
   const std::uint64_t n_b[3] = {n_b0, n_b1, n_b2};
   for (int a = 0; a < 3; ++a) y[a] = n ? static_cast<double>(n_b[a]) / n : 0;
   // Each component's vertical segregation, along −gravity (y without gravity).
-  std::vector<double> segregation(settings.components.size(), NAN);
+  std::vector<double> segregation;
   if (!settings.components.empty()) {
     const double g = norm(model.gravity);
     const Vec3 up = g > 0 ? (-1.0 / g) * model.gravity : Vec3{0, 1, 0};
     std::vector<double> height(n);
     for (std::size_t i = 0; i < n; ++i) height[i] = dot(p.position[i], up);
-    for (std::size_t k = 0; k < segregation.size(); ++k) segregation[k] = vertical_segregation(height, p.type, k);
+    segregation = vertical_segregations(height, p.type, settings.components.size());
   }
   std::vector<MixingRow> rows_out;
   for (double ratio : settings.ratios) {

@@ -11,17 +11,12 @@ namespace blendem {
 
 double cell_side_from_ratio(double ratio, double diameter) { return std::cbrt(ratio) * diameter; }
 
-namespace {
-struct CellGridDims {
-  long nx = 0, ny = 0, nz = 0;
-};
 CellGridDims dims_of(const CellSampling& s) {
   if (!(s.side > 0) || !(s.diameter > 0)) throw std::invalid_argument("cell_indices: side and diameter must be > 0");
   const Vec3 extent = s.hi - s.lo;
   return {static_cast<long>(std::ceil(extent.x / s.side)), static_cast<long>(std::ceil(extent.y / s.side)),
           static_cast<long>(std::ceil(extent.z / s.side))};
 }
-}  // namespace
 
 CellCounts count_cells(const std::vector<Vec3>& positions, const std::vector<std::uint8_t>& labels, int labellings,
                        const CellSampling& s) {

@@ -39,6 +39,13 @@ struct CellIndices {
   double rsd = 0;           // σ / y, relative standard deviation of the cell shares
 };
 
+// The cells of the box along x, y and z (the last ones may stick out of it);
+// throws std::invalid_argument for a side or diameter that is not positive.
+struct CellGridDims {
+  long nx = 0, ny = 0, nz = 0;
+};
+CellGridDims dims_of(const CellSampling& s);
+
 // Beads outside the box are not counted in any cell (nor in y). The indices
 // are NaN when fewer than two cells are kept or one type is missing.
 CellIndices cell_indices(const std::vector<Vec3>& positions, const std::vector<bool>& is_b, const CellSampling& s);

@@ -12,20 +12,6 @@
 namespace blendem {
 namespace {
 
-const char* start_name(GroupStart s) {
-  switch (s) {
-    case GroupStart::random: return "random";
-    case GroupStart::bottom: return "bottom";
-    case GroupStart::top: return "top";
-    case GroupStart::low_x: return "low_x";
-    case GroupStart::high_x: return "high_x";
-    case GroupStart::low_z: return "low_z";
-    case GroupStart::high_z: return "high_z";
-    case GroupStart::box: return "box";
-  }
-  return "?";
-}
-
 std::string size_text(const ParticleGroup& g, const Material& m) {
   char buf[200];
   const double mm = 1e3;
@@ -48,9 +34,6 @@ std::string size_text(const ParticleGroup& g, const Material& m) {
   }
   return out;
 }
-
-// The smallest bead of group k (its type's time-step criterion).
-double smallest_of(const ParticleGroup& g, const Material& m) { return g.sized ? g.size.smallest() : m.diameter; }
 
 void print_law(const char* what, const ContactLaw& law, const MaterialTable& t, double mass, double radius) {
   if (law.model == ContactModel::hertz_mindlin)
@@ -120,19 +103,12 @@ void print_bead_groups(const Case& c) {
               c.critical_time_step, model.time_step / c.critical_time_step);
   for (const ParticleGroup& g : groups) {
     Material m = t.materials[g.type];
-    m.diameter = smallest_of(g, m);
+    m.diameter = g.smallest(m.diameter);
     const double crit = hertz ? kRayleighFraction * rayleigh_time(0.5 * m.diameter, m.density, m.youngs_modulus,
                                                                   m.poisson_ratio)
                               : critical_time_step(m.mass(), m.stiffness);
     std::printf("  %-16s smallest d = %.4g mm: %.4g s\n", ("'" + g.name + "'").c_str(), m.diameter * 1e3, crit);
   }
-}
-
-double largest_bead(const Case& c) {
-  double d = 0;
-  for (const ParticleGroup& g : c.particles.groups)
-    d = std::max(d, g.sized ? g.size.largest() : c.model.materials.materials[g.type].diameter);
-  return d;
 }
 
 }  // namespace blendem

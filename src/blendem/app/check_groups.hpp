@@ -6,7 +6,5 @@ namespace blendem {
 
 // Each group, each pair's and each wall's law, the time-step criteria.
 void print_bead_groups(const Case& c);
-// m, the largest bead of any group.
-double largest_bead(const Case& c);
 
 }  // namespace blendem

@@ -223,7 +223,7 @@ int check_command(const std::string& case_file) {
       100 * overlap_under(layers * mass * g) / m.diameter);
   std::printf("neighbor skin      %.4g mm, re-sort every %u rebuilds\n", model.neighbor.skin * 1e3,
               model.neighbor.resort_every);
-  const double largest = grouped ? largest_bead(c) : c.sized ? c.size.largest() : m.diameter;
+  const double largest = c.largest_diameter;
   if (c.coarse_grain == 1) print_clearances(c.mixer_clearances, largest, largest);
   const MemoryEstimate memory = estimate_memory(c);
   const std::uint64_t machine = machine_memory_bytes();

@@ -73,9 +73,8 @@ void prepare_output(const std::string& dir, bool force) {
 std::pair<double, double> size_range(const Case& c, std::size_t k) {
   if (!c.particles.groups.empty()) {
     const ParticleGroup& g = c.particles.groups[k];
-    if (g.sized) return {g.size.smallest(), g.size.largest()};
     const double d = c.model.materials.materials[k].diameter;
-    return {d, d};
+    return {g.smallest(d), g.largest(d)};
   }
   if (c.sized) return {c.size.smallest(), c.size.largest()};
   return {c.original_material.diameter, c.original_material.diameter};

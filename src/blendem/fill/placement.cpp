@@ -16,23 +16,13 @@ std::vector<double> bead_diameters(const ParticleSpec& spec) {
   return sample_diameters(spec.size, spec.count, spec.seed);
 }
 
-std::vector<double> group_diameters(const ParticleSpec& spec, std::size_t group) {
-  const ParticleGroup& g = spec.groups.at(group);
-  if (!g.sized || g.size.kind == SizeKind::fixed) return {};
-  return sample_diameters(g.size, g.count, spec.seed + 0x9e3779b97f4a7c15ULL * (group + 1));
-}
-
 namespace {
 
-bool is_layer(GroupStart s) { return s != GroupStart::random && s != GroupStart::box; }
+// Group k's own seed (its diameters, its box's jitter), from the spec's.
+std::uint64_t group_seed(const ParticleSpec& spec, std::size_t k) { return spec.seed + 0x9e3779b97f4a7c15ULL * (k + 1); }
+
 bool from_low_end(GroupStart s) {
   return s == GroupStart::bottom || s == GroupStart::low_x || s == GroupStart::low_z;
-}
-// The axis a layered group lies along: 0 height, 1 x, 2 z.
-int layer_axis_of(GroupStart s) {
-  if (s == GroupStart::low_x || s == GroupStart::high_x) return 1;
-  if (s == GroupStart::low_z || s == GroupStart::high_z) return 2;
-  return 0;
 }
 // The coordinate a layered group's sites are ranked by.
 double layer_key(int axis, Vec3 r, Vec3 down) { return axis == 1 ? r.x : axis == 2 ? r.z : -dot(r, down); }
@@ -41,10 +31,10 @@ std::string group_label(const ParticleGroup& g, std::size_t k) {
   return g.name.empty() ? "group " + std::to_string(k + 1) : "group '" + g.name + "'";
 }
 
-// Whether a bead of radius r at c lies inside the box inflated by `pad`.
-bool inside(Vec3 c, double r, Vec3 lo, Vec3 hi, double pad) {
-  return c.x - r >= lo.x - pad && c.y - r >= lo.y - pad && c.z - r >= lo.z - pad && c.x + r <= hi.x + pad &&
-         c.y + r <= hi.y + pad && c.z + r <= hi.z + pad;
+// Whether a bead of radius r at c lies wholly inside the box.
+bool inside(Vec3 c, double r, Vec3 lo, Vec3 hi) {
+  return c.x - r >= lo.x && c.y - r >= lo.y && c.z - r >= lo.z && c.x + r <= hi.x && c.y + r <= hi.y &&
+         c.z + r <= hi.z;
 }
 bool touches(Vec3 c, double r, Vec3 lo, Vec3 hi) {
   return c.x + r > lo.x && c.y + r > lo.y && c.z + r > lo.z && c.x - r < hi.x && c.y - r < hi.y && c.z - r < hi.z;
@@ -61,19 +51,18 @@ State place_groups(const Model& model, const ParticleSpec& spec) {
   std::vector<std::vector<double>> diameters(groups);
   double radius = 0;  // the largest bead of the groups on the common lattice
   std::size_t bed_count = 0;
-  int layer_axis = -1;
+  int axis = -1;  // the layered groups' one axis
   std::vector<std::vector<Vec3>> boxed(groups);
   for (std::size_t k = 0; k < groups; ++k) {
     const ParticleGroup& g = spec.groups[k];
     diameters[k] = group_diameters(spec, k);
-    const double r_max =
-        0.5 * (g.sized ? g.size.largest() : model.materials.materials.at(g.type).diameter);
+    const double r_max = 0.5 * g.largest(model.materials.materials.at(g.type).diameter);
     if (g.start == GroupStart::box) {
       const double jitter = g.box_jitter >= 0 ? g.box_jitter : spec.jitter;
       const LatticeSpec own{g.box_min, g.box_max, g.box_spacing > 0 ? g.box_spacing : 2.2 * r_max, jitter, 0,
-                            spec.seed + 0x9e3779b97f4a7c15ULL * (k + 1), spec.fcc};
+                            group_seed(spec, k), spec.fcc};
       for_each_lattice_site(own, [&](Vec3 r) {
-        if (inside(r, r_max + jitter, g.box_min, g.box_max, 0) && is_free(model, r, r_max + jitter))
+        if (inside(r, r_max + jitter, g.box_min, g.box_max) && is_free(model, r, r_max + jitter))
           boxed[k].push_back(r);
         return boxed[k].size() < g.count;
       });
@@ -85,10 +74,9 @@ State place_groups(const Model& model, const ParticleSpec& spec) {
     }
     radius = std::max(radius, r_max);
     bed_count += g.count;
-    if (is_layer(g.start)) {
-      if (layer_axis >= 0 && layer_axis != layer_axis_of(g.start))
-        throw std::invalid_argument("the groups' layers must all lie along one axis");
-      layer_axis = layer_axis_of(g.start);
+    if (const int a = layer_axis(g.start); a >= 0) {
+      if (axis >= 0 && axis != a) throw std::invalid_argument("the groups' layers must all lie along one axis");
+      axis = a;
     }
   }
   const LatticeSpec lattice{spec.region_min, spec.region_max, spec.spacing, spec.jitter, 0, spec.seed, spec.fcc};
@@ -122,13 +110,13 @@ State place_groups(const Model& model, const ParticleSpec& spec) {
   const double g_norm = norm(model.gravity);
   const Vec3 down = g_norm > 0 ? (1.0 / g_norm) * model.gravity : Vec3{0, -1, 0};
   std::sort(rest.begin(), rest.end(), [&](std::size_t a, std::size_t b) {
-    const double ka = layer_key(layer_axis, bed[a], down), kb = layer_key(layer_axis, bed[b], down);
+    const double ka = layer_key(axis, bed[a], down), kb = layer_key(axis, bed[b], down);
     return ka != kb ? ka < kb : a < b;
   });
   std::size_t low = 0, high = rest.size();
   for (std::size_t k = 0; k < groups; ++k) {
     const ParticleGroup& g = spec.groups[k];
-    if (!is_layer(g.start)) continue;
+    if (layer_axis(g.start) < 0) continue;
     for (std::size_t i = 0; i < g.count; ++i) picked[k].push_back(from_low_end(g.start) ? rest[low++] : rest[--high]);
   }
   State state;
@@ -150,6 +138,12 @@ State place_groups(const Model& model, const ParticleSpec& spec) {
 }
 
 }  // namespace
+
+std::vector<double> group_diameters(const ParticleSpec& spec, std::size_t group) {
+  const ParticleGroup& g = spec.groups.at(group);
+  if (!g.sized || g.size.kind == SizeKind::fixed) return {};
+  return sample_diameters(g.size, g.count, group_seed(spec, group));
+}
 
 State place_particles(const Model& model, const ParticleSpec& spec) {
   if (!spec.groups.empty()) return place_groups(model, spec);

@@ -20,6 +20,23 @@ enum class GroupStart {
   box,              // a lattice of its own in [box_min, box_max], lowest first
 };
 
+// The words of the case file for each start, in the enum's order.
+inline constexpr const char* kGroupStartNames[] = {"random", "bottom", "top",   "low_x",
+                                                   "high_x", "low_z",  "high_z", "box"};
+inline const char* start_name(GroupStart s) { return kGroupStartNames[static_cast<int>(s)]; }
+// The axis a layered start lies along: 0 height, 1 x, 2 z; −1 for random and box.
+inline int layer_axis(GroupStart s) {
+  switch (s) {
+    case GroupStart::bottom:
+    case GroupStart::top: return 0;
+    case GroupStart::low_x:
+    case GroupStart::high_x: return 1;
+    case GroupStart::low_z:
+    case GroupStart::high_z: return 2;
+    default: return -1;
+  }
+}
+
 // One group of beads: a material (its type) and a size, with where it starts.
 struct ParticleGroup {
   std::string name;
@@ -32,6 +49,9 @@ struct ParticleGroup {
   double box_spacing = 0;  // m, that lattice's (0: 1.1 × the group's largest bead)
   double box_jitter = -1;  // m, its jitter (< 0: the common lattice's)
   Vec3 initial_velocity;  // m/s
+  // Its smallest and largest bead; `diameter`: its type's, without a distribution.
+  double smallest(double diameter) const { return sized ? size.smallest() : diameter; }
+  double largest(double diameter) const { return sized ? size.largest() : diameter; }
 };
 
 struct ParticleSpec {

@@ -263,8 +263,7 @@ Case load_case_text(const std::string& text, const std::string& file, const Case
   c.critical_time_step = INFINITY;
   for (std::size_t k = 0; k < model.materials.count(); ++k) {
     Material smallest = model.materials.materials[k];
-    if (grouped && groups.groups[k].sized) smallest.diameter = groups.groups[k].size.smallest();
-    if (!grouped) smallest.diameter = d_min;
+    smallest.diameter = grouped ? groups.groups[k].smallest(smallest.diameter) : d_min;
     c.critical_time_step = std::min(
         c.critical_time_step, hertz ? kRayleighFraction * rayleigh_time(0.5 * smallest.diameter, smallest.density,
                                                                           smallest.youngs_modulus,

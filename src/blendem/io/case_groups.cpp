@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <sstream>
 
 #include "blendem/core/user_text.hpp"
@@ -12,13 +13,8 @@ namespace blendem {
 namespace {
 
 GroupStart start_of(const std::string& word) {
-  if (word == "bottom") return GroupStart::bottom;
-  if (word == "top") return GroupStart::top;
-  if (word == "low_x") return GroupStart::low_x;
-  if (word == "high_x") return GroupStart::high_x;
-  if (word == "low_z") return GroupStart::low_z;
-  if (word == "high_z") return GroupStart::high_z;
-  if (word == "box") return GroupStart::box;
+  for (int k = 0; k < static_cast<int>(std::size(kGroupStartNames)); ++k)
+    if (word == kGroupStartNames[k]) return static_cast<GroupStart>(k);
   return GroupStart::random;
 }
 
@@ -28,19 +24,6 @@ double approach_factor(bool fcc) { return fcc ? std::sqrt(2.0) : 1.0; }
 // 0.05·d, or less where the spacing leaves less room.
 double default_jitter(double spacing, double d, bool fcc) {
   return std::min(0.05 * d, 0.45 * (spacing - d) / approach_factor(fcc));
-}
-
-// 0: height, 1: x, 2: z; −1 for random and box.
-int layer_axis(GroupStart s) {
-  switch (s) {
-    case GroupStart::bottom:
-    case GroupStart::top: return 0;
-    case GroupStart::low_x:
-    case GroupStart::high_x: return 1;
-    case GroupStart::low_z:
-    case GroupStart::high_z: return 2;
-    default: return -1;
-  }
 }
 
 }  // namespace
@@ -121,7 +104,7 @@ BeadGroups read_bead_groups(CaseTable& root, MaterialTable& table) {
       }
       g.count = static_cast<std::size_t>(n);
     }
-    g.start = start_of(t.choice("start", "random", {"random", "bottom", "top", "low_x", "high_x", "low_z", "high_z", "box"}));
+    g.start = start_of(t.choice("start", "random", {std::begin(kGroupStartNames), std::end(kGroupStartNames)}));
     if (g.start == GroupStart::box) {
       if (!t.has("region_min") || !t.has("region_max"))
         t.fail("start", "\"box\" needs region_min and region_max (m): the box the group starts in");
@@ -135,7 +118,7 @@ BeadGroups read_bead_groups(CaseTable& root, MaterialTable& table) {
             other.box_min.z < g.box_max.z)
           t.fail("region_min", "this group's box overlaps group " + in_quotes(other.name) + "'s");
       // Its own lattice, for its own beads (filling by size class).
-      const double d = g.sized ? g.size.largest() : m.diameter;
+      const double d = g.largest(m.diameter);
       g.box_spacing = t.quantity("spacing", dim::length, 1.1 * d, positive());
       if (g.box_spacing < d) t.fail("spacing", "must be at least the group's largest bead, or beads start overlapping");
       g.box_jitter = t.quantity("jitter", dim::length, default_jitter(g.box_spacing, d, fcc), non_negative());
@@ -155,7 +138,7 @@ BeadGroups read_bead_groups(CaseTable& root, MaterialTable& table) {
     g.initial_velocity = t.vector("initial_velocity", dim::velocity, {});
     t.accept("size");
     t.finish();
-    const double lo = g.sized ? g.size.smallest() : m.diameter, hi = g.sized ? g.size.largest() : m.diameter;
+    const double lo = g.smallest(m.diameter), hi = g.largest(m.diameter);
     out.smallest = k == 0 ? lo : std::min(out.smallest, lo);
     out.largest = std::max(out.largest, hi);
     if (g.start != GroupStart::box) out.largest_in_bed = std::max(out.largest_in_bed, hi);

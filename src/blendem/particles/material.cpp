@@ -52,13 +52,17 @@ double pair_value(const Interaction* over, double Interaction::*field, double a,
   return 0.5 * (a + b);
 }
 
-// The law of two materials; `effective_mass` for the linear dashpot.
-ContactLaw pair_of(const MaterialTable& t, const Material& ma, const Material& mb, double effective_mass) {
+// The law of two materials; `effective_mass` for the linear dashpot. A finite
+// `restitution` or `friction` overrides the pair's (a wall's own values).
+ContactLaw pair_of(const MaterialTable& t, const Material& ma, const Material& mb, double effective_mass,
+                   double restitution = NAN, double friction = NAN) {
   const Interaction* over = t.interaction(ma.name, mb.name);
   ContactLaw law;
-  const double restitution = pair_value(over, &Interaction::restitution, ma.restitution, mb.restitution);
+  if (!std::isfinite(restitution))
+    restitution = pair_value(over, &Interaction::restitution, ma.restitution, mb.restitution);
   law.restitution = restitution;
-  law.friction = pair_value(over, &Interaction::friction, ma.friction, mb.friction);
+  law.friction =
+      std::isfinite(friction) ? friction : pair_value(over, &Interaction::friction, ma.friction, mb.friction);
   law.clamp_normal = t.clamp_normal;
   law.rolling = t.rolling;
   law.rolling_friction = t.rolling == RollingModel::none
@@ -98,16 +102,7 @@ void MaterialTable::build_pair_laws() {
 
 ContactLaw wall_material_law(const MaterialTable& table, const Material& material, const Material& wall,
                              double restitution, double friction) {
-  ContactLaw law = pair_of(table, material, wall, material.mass());
-  if (std::isfinite(friction)) law.friction = friction;
-  if (std::isfinite(restitution)) {
-    law.restitution = restitution;
-    law.damping_factor = table.contact_model == ContactModel::hertz_mindlin
-                             ? hertz_damping_factor(restitution)
-                             : damping_factor_from_restitution(restitution);
-    if (table.contact_model == ContactModel::linear) law.nominal_damping = damping_coefficient(law, material.mass());
-  }
-  return law;
+  return pair_of(table, material, wall, material.mass(), restitution, friction);
 }
 
 ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal,
