@@ -41,10 +41,11 @@ if not failures:
     if not 4 + 2 + 3 * 8 + 5 * 24 + 4 <= parts["particles"] < 400:
         failures.append(f"particle arrays {parts['particles']} bytes a bead")
 # The other laws on the same settled bed: it says which, and runs.
-hertz = subprocess.run([exe, "bench", "-n", "2000", "-s", "3", "-t", "1", "--cache", os.path.join(work, "cache"),
-                        "--law", "hertz_mindlin+rolling"], capture_output=True, text=True)
-if hertz.returncode != 0 or "particle-steps/s" not in hertz.stdout or "Hertz–Mindlin" not in hertz.stderr:
-    failures.append(f"--law hertz_mindlin+rolling: exit {hertz.returncode}, {hertz.stderr.strip()}")
+for law, says in (("hertz_mindlin+rolling", "constant rolling torque"), ("hertz_mindlin+epsd", "EPSD")):
+    hertz = subprocess.run([exe, "bench", "-n", "2000", "-s", "3", "-t", "1", "--cache", os.path.join(work, "cache"),
+                            "--law", law], capture_output=True, text=True)
+    if hertz.returncode != 0 or "particle-steps/s" not in hertz.stdout or says not in hertz.stderr:
+        failures.append(f"--law {law}: exit {hertz.returncode}, {hertz.stderr.strip()}")
 # The bidisperse bed (1.5 and 3 mm, settled once and cached): two sizes in it.
 bi = subprocess.run([exe, "bench", "-n", "2000", "-s", "3", "-t", "1", "--cache", os.path.join(work, "cache"),
                      "--bidisperse", "--json", os.path.join(work, "bi.json")], capture_output=True, text=True)

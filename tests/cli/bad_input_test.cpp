@@ -103,7 +103,16 @@ TEST_F(BadCase, RollingResistanceKeys) {
   expect_located(check(edited(none, "wall_rolling_friction = 0.05")), "material.wall_rolling_friction");
   expect_located(check(edited(none, "rolling_resistance = \"constant\"\nrolling_friction = -0.1")),
                  "material.rolling_friction");
-  expect_located(check(edited(none, "rolling_resistance = \"epsd\"")), "material.rolling_resistance");
+  expect_located(check(edited(none, "rolling_resistance = \"type_b\"")), "material.rolling_resistance");
+  // EPSD: its μ_r, and its dashpot η_r, a key of EPSD alone.
+  EXPECT_EQ(check(edited(none, "rolling_resistance = \"epsd\"\nrolling_friction = 0.05\nrolling_damping = 0.2")).code,
+            0);
+  expect_one_line_error(check(edited(none, "rolling_resistance = \"epsd\"")), "needs rolling_friction");
+  expect_located(check(edited(none, "rolling_resistance = \"epsd\"\nrolling_friction = 0.05\nrolling_damping = -1")),
+                 "material.rolling_damping");
+  expect_located(check(edited(none, "rolling_resistance = \"constant\"\nrolling_friction = 0.05\nrolling_damping = 0.2")),
+                 "material.rolling_damping");
+  expect_located(check(edited(none, "rolling_damping = 0.2")), "material.rolling_damping");
 }
 TEST_F(BadCase, CohesionKeys) {
   const std::string none = "cohesion = \"none\"";

@@ -21,10 +21,12 @@ struct Setup {
   MaterialTable materials;
   std::vector<std::uint32_t> offsets{0}, neighbors;
   std::vector<Vec3> springs;
+  std::vector<Vec3> rolling_springs;  // EPSD's, one per entry (empty without)
 };
 
 Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool clamp, unsigned seed,
-                   double spread = 0.006, bool hertz = false, bool rolling = false, bool cohesion = false) {
+                   double spread = 0.006, bool hertz = false, bool rolling = false, bool cohesion = false,
+                   bool epsd = false) {
   Setup s;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -41,7 +43,7 @@ Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool cla
     s.materials.materials.push_back(m);
   }
   if (hertz) s.materials.contact_model = ContactModel::hertz_mindlin;
-  if (rolling) s.materials.rolling = RollingModel::constant;
+  if (rolling) s.materials.rolling = epsd ? RollingModel::epsd : RollingModel::constant;
   if (cohesion) s.materials.cohesion = CohesionModel::sjkr;
   s.materials.damping_mass = mass;
   s.materials.clamp_normal = clamp;
@@ -74,6 +76,11 @@ Setup random_setup(unsigned types, bool polydisperse, DampingMass mass, bool cla
       const unsigned kind = rng() % 3;
       const double len = kind == 0 ? 0.0 : kind == 1 ? 2e-5 * std::abs(u(rng)) : 1e-3;
       s.springs.push_back({len * u(rng), len * u(rng), len * u(rng)});
+      if (epsd) {  // likewise none, within the cap μ_r·R*·k_n·δ (some 10⁻⁶ N·m here), or far past it
+        const unsigned roll = rng() % 3;
+        const double size = roll == 0 ? 0.0 : roll == 1 ? 1e-7 * std::abs(u(rng)) : 1e-4;
+        s.rolling_springs.push_back({size * u(rng), size * u(rng), size * u(rng)});
+      }
     }
     s.offsets.push_back(static_cast<std::uint32_t>(s.neighbors.size()));
   }
@@ -84,7 +91,7 @@ ParticleView view_of(ParticleStore& p) {
   return {p.type.data(),     p.radius.data(),   p.inv_mass.data(),
           p.position.data(), p.velocity.data(), p.angular_velocity.data(),
           p.force.data(),    p.torque.data(),   p.wall_set.data(),
-          p.wall_pool.data()};
+          p.wall_pool.data(), nullptr};
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
@@ -93,13 +100,15 @@ bool same_bits(Vec3 a, Vec3 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.
 // `uniform`: tell the kernel that every radius is the same when it is (as the
 // step does), which takes its one-radius path.
 void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass mass, bool clamp, bool nominal,
-                                bool uniform = true, bool hertz = false, bool rolling = false, bool cohesion = false) {
+                                bool uniform = true, bool hertz = false, bool rolling = false, bool cohesion = false,
+                                bool epsd = false) {
   Setup s = random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp, 0.006, hertz,
-                         rolling, cohesion);
+                         rolling, cohesion, epsd);
   const std::size_t n = s.particles.size();
   NeighborList scalar_list, slice_list;
-  set_rows(s.offsets, s.neighbors, s.springs, scalar_list);
-  set_rows(s.offsets, s.neighbors, s.springs, slice_list);
+  scalar_list.history_width = slice_list.history_width = epsd ? kRollingHistory : kTangentialHistory;
+  set_rows(s.offsets, s.neighbors, s.springs, scalar_list, {}, s.rolling_springs);
+  set_rows(s.offsets, s.neighbors, s.springs, slice_list, {}, s.rolling_springs);
   ASSERT_EQ(slice_list.entry_count(), s.neighbors.size());
 
   PairSliceIn in;
@@ -111,7 +120,7 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   in.uniform_radius = uniform && types == 1 && !polydisperse ? s.particles.radius[0] : 0;
   in.clamp_normal = clamp;
   in.hertz_mindlin = hertz;
-  in.rolling = rolling;
+  in.rolling = s.materials.rolling;
   in.cohesion = cohesion;
   in.dt = 1e-5;
   ASSERT_TRUE(load_slice_laws(in));
@@ -157,9 +166,30 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   ASSERT_EQ(slice_list.springs.size(), scalar_list.springs.size());
   for (std::size_t k = 0; k < slice_list.springs.size(); ++k)
     EXPECT_TRUE(same_bits(slice_list.springs[k], scalar_list.springs[k])) << "spring value " << k;
+  std::size_t rolled = 0, at_cap = 0;
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = 0; k < scalar_list.row_length[i]; ++k)
-      apart += norm2(scalar_list.spring(scalar_list.slot(i, k))) == 0;
+    for (std::uint32_t k = 0; k < scalar_list.row_length[i]; ++k) {
+      const std::size_t e = scalar_list.slot(i, k);
+      apart += norm2(scalar_list.spring(e)) == 0;
+      const double m = norm(scalar_list.rolling_spring(e));
+      if (!epsd || m == 0) continue;
+      // The cap μ_r·R*·k_n·δ of this contact.
+      const std::uint32_t j = scalar_list.neighbors[e];
+      const double ri = s.particles.radius[i], rj = s.particles.radius[j];
+      const double overlap = ri + rj - norm(s.particles.position[i] - s.particles.position[j]);
+      const ContactLaw& law = s.materials.pair(s.particles.type[i], s.particles.type[j]);
+      const double r_eff = ri * rj / (ri + rj);
+      const double kn = hertz ? 4.0 / 3.0 * law.effective_modulus * std::sqrt(r_eff * overlap) : law.stiffness;
+      const double cap = law.rolling_friction * r_eff * kn * overlap;
+      ++rolled;
+      EXPECT_LE(m, cap * (1 + 1e-12)) << "row " << i << " entry " << k;
+      at_cap += m >= cap * (1 - 1e-12);
+    }
+  if (epsd) {  // the rolling springs are kept and advanced, within their caps, some at them
+    EXPECT_GT(rolled, s.neighbors.size() / 3);
+    EXPECT_GT(at_cap, s.neighbors.size() / 10);
+    EXPECT_LT(at_cap, rolled);
+  }
   // Both sides of the contact test are exercised.
   EXPECT_GT(contacts, s.neighbors.size() / 2);
   EXPECT_GT(apart, 0u);
@@ -169,20 +199,22 @@ void expect_slices_match_scalar(unsigned types, bool polydisperse, DampingMass m
   // order, must agree to round-off with the half list's own sums and reactions.
   Setup fresh =
       random_setup(types, polydisperse, mass, clamp, 17 + types + 2 * polydisperse + 4 * clamp, 0.006, hertz, rolling,
-                   cohesion);
+                   cohesion, epsd);
   std::vector<std::uint32_t> both_offsets{0}, both_neighbors;
-  std::vector<Vec3> both_springs;
+  std::vector<Vec3> both_springs, both_rolling;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j)
       for (std::uint32_t e = fresh.offsets[std::min(i, j)]; e < fresh.offsets[std::min(i, j) + 1]; ++e)
         if (fresh.neighbors[e] == std::max(i, j) && i != j) {
           both_neighbors.push_back(static_cast<std::uint32_t>(j));
           both_springs.push_back(i < j ? fresh.springs[e] : -fresh.springs[e]);
+          if (epsd) both_rolling.push_back(i < j ? fresh.rolling_springs[e] : -fresh.rolling_springs[e]);
         }
     both_offsets.push_back(static_cast<std::uint32_t>(both_neighbors.size()));
   }
   NeighborList both;
-  set_rows(both_offsets, both_neighbors, both_springs, both);
+  both.history_width = scalar_list.history_width;
+  set_rows(both_offsets, both_neighbors, both_springs, both, {}, both_rolling);
   const ListView both_view = both.view();
   const ParticleView pv = view_of(fresh.particles);
   double worst = 0, scale = 0;
@@ -222,6 +254,15 @@ TEST(PairSlice, RollingResistancePolydisperseTwoMaterialsBitwiseAsScalar) {
 TEST(PairSlice, RollingResistanceWithHertzMindlinBitwiseAsScalar) {
   expect_slices_match_scalar(1, false, DampingMass::effective, false, false, true, true, true);
   expect_slices_match_scalar(2, true, DampingMass::effective, false, false, false, true, true);
+}
+
+// The EPSD rolling spring–dashpot on either law, one radius and many, with cohesion.
+TEST(PairSlice, EpsdRollingResistanceBitwiseAsScalar) {
+  expect_slices_match_scalar(1, false, DampingMass::effective, false, false, true, true, true, false, true);
+  expect_slices_match_scalar(2, true, DampingMass::effective, false, false, false, true, true, false, true);
+  expect_slices_match_scalar(1, false, DampingMass::effective, true, true, true, false, true, false, true);
+  expect_slices_match_scalar(2, true, DampingMass::particle, true, false, false, false, true, false, true);
+  expect_slices_match_scalar(1, true, DampingMass::effective, false, false, false, true, true, true, true);
 }
 
 // The simplified JKR cohesion, alone and with rolling resistance, on either law.
@@ -299,7 +340,7 @@ TEST(PairSlice, ColumnsSkippedPastTheTouchWidthChangeNoBit) {
         const bool touches =
             skipping.neighbors[e] != row && norm2(p.position[row] - p.position[skipping.neighbors[e]]) < reach * reach;
         // A contact past the width is a new one (no spring yet), so that only its touch makes the column live.
-        if (touches) set_spring(skipping.springs.data(), e, {}), set_spring(every.springs.data(), e, {});
+        if (touches) set_spring(skipping.springs.data(), e, {}, 3), set_spring(every.springs.data(), e, {}, 3);
         spring = spring || norm2(skipping.spring(e)) != 0;
         touch = touch || touches;
       }

@@ -20,10 +20,12 @@ namespace fs = std::filesystem;
 
 // A bed in a box under a turning paddle (the walls culled by their budgets):
 // contacts between beads and with the box, and rebuilds.
-Model stirred_box() {
+Model stirred_box(RollingModel rolling = RollingModel::none) {
   Material mat = test::table1_material();
+  mat.rolling_friction = mat.wall_rolling_friction = 0.1;
   const Vec3 lo{0, 0, 0}, hi{0.02, 0.04, 0.02};
   Model model = test::model_with(mat, lo, hi);
+  model.materials.rolling = rolling;
   test::add_box(model, lo, hi, 0.9, 0.3);
   const unsigned paddle =
       add_body(model, "paddle", {capsule({0.01, 0.034, 0.002}, {0.01, 0.034, 0.018}, 0.002)}, lo, hi);
@@ -32,10 +34,10 @@ Model stirred_box() {
   return model;
 }
 
-TEST(CheckpointResume, TheListIsLaidOutAsItsBuildLaidItAndTheStepsThatFollowAreBitwiseTheSame) {
+void expect_bitwise_resumes(RollingModel rolling) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(2);
-  const Model model = stirred_box();
+  const Model model = stirred_box(rolling);
   State state;
   // Packed a little closer than a diameter, so that most neighbors touch at once.
   LatticeSpec lattice{{0.0008, 0.0008, 0.0008}, {0.0192, 0.039, 0.0192}, 1.52e-3, 0.05e-3, 3000, 9};
@@ -60,7 +62,17 @@ TEST(CheckpointResume, TheListIsLaidOutAsItsBuildLaidItAndTheStepsThatFollowAreB
     advance(model, straight, 300);
     advance(model, again, 300);
     EXPECT_TRUE(test::same_bits(straight.particles, again.particles)) << "moment " << moment;
+    EXPECT_EQ(straight.neighbors.springs, again.neighbors.springs) << "moment " << moment;
     ++compared;
+  }
+  if (rolling == RollingModel::epsd) {  // the rolling springs were there to carry, in the list and the wall slots
+    std::size_t live = 0, wall_live = 0;
+    for (std::size_t e = 0; e < state.neighbors.neighbors.size(); ++e)
+      live += norm2(state.neighbors.rolling_spring(e)) != 0;
+    for (std::size_t i = 0; i < state.particles.size(); ++i)
+      for (const Vec3& m : state.particles.wall_rolling_of(i).spring) wall_live += norm2(m) != 0;
+    EXPECT_GT(live, 1000u);
+    EXPECT_GT(wall_live, 50u);
   }
   fs::remove(file);
   omp_set_num_threads(saved);
@@ -68,6 +80,13 @@ TEST(CheckpointResume, TheListIsLaidOutAsItsBuildLaidItAndTheStepsThatFollowAreB
   EXPECT_GT(state.diagnostics.contacts, 1000u) << "the bed should be in contact";
   EXPECT_GT(state.rebuilds, 3u);
 }
+
+TEST(CheckpointResume, TheListIsLaidOutAsItsBuildLaidItAndTheStepsThatFollowAreBitwiseTheSame) {
+  expect_bitwise_resumes(RollingModel::none);
+}
+
+// With EPSD the checkpoint carries the rolling springs of the list and the wall slots (format 4).
+TEST(CheckpointResume, TheEpsdRollingSpringsResumeBitwise) { expect_bitwise_resumes(RollingModel::epsd); }
 
 }  // namespace
 }  // namespace blendem

@@ -15,13 +15,15 @@ namespace {
 
 using Springs = std::map<std::pair<std::uint32_t, std::uint32_t>, Vec3>;  // by (id, partner id)
 
-Springs springs_by_id(const State& state) {
+// The tangential springs, or with `rolling` the EPSD rolling ones.
+Springs springs_by_id(const State& state, bool rolling = false) {
   Springs out;
   const NeighborList& list = state.neighbors;
   for (std::size_t i = 0; i < list.row_count(); ++i)
     for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
       const std::size_t e = list.slot(i, k);
-      out[{state.particles.id[i], state.particles.id[list.neighbors[e]]}] = list.spring(e);
+      out[{state.particles.id[i], state.particles.id[list.neighbors[e]]}] =
+          rolling ? list.rolling_spring(e) : list.spring(e);
     }
   return out;
 }
@@ -31,15 +33,18 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 // A simple cubic lattice of 6³ beads, each overlapping its six neighbours,
 // layers of constant z moving along y in alternate directions (the contacts
 // along z are sheared in y only), and spreading along x at `spread` (1/s),
-// after ten steps.
+// after ten steps. With EPSD the beads spin too (about z, by their index), so
+// that the contacts hold rolling springs.
 struct Sheared {
   Model model;
   State state;
 };
-Sheared sheared_lattice(unsigned resort_every, double spread) {
+Sheared sheared_lattice(unsigned resort_every, double spread, bool epsd = false) {
   Material mat = test::table1_material();
   mat.friction = 0.05;  // most contacts slide
+  mat.rolling_friction = 0.05;
   Sheared s{test::model_with(mat, {0, 0, 0}, {0.03, 0.03, 0.03}), State{}};
+  if (epsd) s.model.materials.rolling = RollingModel::epsd, s.model.build_contact_laws();
   s.model.gravity = {0, 0, 0};
   s.model.neighbor.resort_every = resort_every;
   std::vector<Vec3> x;
@@ -50,19 +55,20 @@ Sheared sheared_lattice(unsigned resort_every, double spread) {
   add_particles(s.state.particles, s.model.materials, 0, x);
   for (std::size_t n = 0; n < x.size(); ++n)  // n % 2: the z index's parity
     s.state.particles.velocity[n] = {spread > 0 ? spread * (x[n].x - 0.0075) : 0.0, n % 2 ? 0.05 : -0.05, 0};
+  for (std::size_t n = 0; epsd && n < x.size(); ++n) s.state.particles.angular_velocity[n] = {0, 0, 20.0 * (n % 5)};
   initialize(s.model, s.state);
   for (int k = 0; k < 10; ++k) step(s.model, s.state);
   return s;
 }
 
-void expect_rebuild_keeps_springs(unsigned resort_every) {
-  Sheared s = sheared_lattice(resort_every, 0);
+void expect_rebuild_keeps_springs(unsigned resort_every, bool rolling = false) {
+  Sheared s = sheared_lattice(resort_every, 0, rolling);
   const Model& model = s.model;
   State& state = s.state;
 
-  const Springs before = springs_by_id(state);
+  const Springs before = springs_by_id(state, rolling);
   rebuild_neighbors(model, state);
-  const Springs after = springs_by_id(state);
+  const Springs after = springs_by_id(state, rolling);
   ASSERT_EQ(before.size(), after.size());
   std::size_t positive_zeros = 0, negative_zeros = 0, live = 0;
   for (const auto& [pair, s] : before) {
@@ -79,7 +85,7 @@ void expect_rebuild_keeps_springs(unsigned resort_every) {
   // The cases the mirror must get right did occur.
   EXPECT_GT(live, 300u);
   EXPECT_GT(positive_zeros, 0u);
-  EXPECT_GT(negative_zeros, 0u);
+  if (!rolling) EXPECT_GT(negative_zeros, 0u);  // (the rolling springs are never reset to −0)
 }
 
 // Within a step the list is rebuilt just before the forces, at the same
@@ -135,6 +141,11 @@ void expect_touching_only_changes_nothing(unsigned resort_every) {
 
 TEST(SpringCarry, RebuildKeepsEverySpringBitForBit) { expect_rebuild_keeps_springs(0); }
 TEST(SpringCarry, RebuildWithResortKeepsEverySpringBitForBit) { expect_rebuild_keeps_springs(1); }
+// EPSD's rolling springs go with the tangential ones.
+TEST(SpringCarry, RebuildKeepsEveryRollingSpringBitForBit) {
+  expect_rebuild_keeps_springs(0, true);
+  expect_rebuild_keeps_springs(1, true);
+}
 TEST(SpringCarry, TouchingOnlyLookupsGiveTheSameForces) { expect_touching_only_changes_nothing(0); }
 TEST(SpringCarry, TouchingOnlyLookupsGiveTheSameForcesThroughAResort) { expect_touching_only_changes_nothing(1); }
 

@@ -41,7 +41,7 @@ void print_law(const char* what, const ContactLaw& law, const MaterialTable& t, 
                 law.effective_shear_modulus * 1e-6, law.restitution, law.friction);
   else
     std::printf("  %-28s k = %.5g N/m, e = %.3g, μ = %.3g", what, law.stiffness, law.restitution, law.friction);
-  if (t.rolling == RollingModel::constant) std::printf(", μ_r = %.3g", law.rolling_friction);
+  if (t.rolling != RollingModel::none) std::printf(", μ_r = %.3g", law.rolling_friction);
   if (t.cohesion == CohesionModel::sjkr) std::printf(", k_c = %.4g J/m³", law.cohesion_energy_density);
   const double duration = law.model == ContactModel::hertz_mindlin
                               ? hertz_contact_duration(mass, radius, law.effective_modulus, 1.0)
@@ -73,6 +73,10 @@ void print_bead_groups(const Case& c) {
               t.clamp_normal ? "clamped at 0" : "not clamped (e is met exactly)");
   if (t.rolling == RollingModel::constant)
     std::printf("rolling resistance constant torque μ_r·R*·F_n (docs/CONTACT_LAWS.md)\n");
+  if (t.rolling == RollingModel::epsd)
+    std::printf("rolling resistance EPSD spring–dashpot, k_r = 2.25·k_n·μ_r²·R*², capped at μ_r·R*·F_n, η_r = %.3g "
+                "(docs/CONTACT_LAWS.md)\n",
+                t.rolling_damping);
   if (t.cohesion == CohesionModel::sjkr) std::printf("cohesion           simplified JKR (LIGGGHTS's sjkr)\n");
   std::printf("pairs              (the pair's own [[interaction]], else the means of its two materials)\n");
   for (std::size_t a = 0; a < groups.size(); ++a)

@@ -62,9 +62,9 @@ double median_seconds(int repeats, Work&& work) {
   return t[t.size() / 2];
 }
 
-// The bed's beads with Hertz–Mindlin (and the constant rolling torque): E and
-// ν of a soft DEM glass whose Rayleigh criterion admits Table 1's Δt.
-void use_hertz_mindlin(Model& model, bool rolling) {
+// The bed's beads with Hertz–Mindlin (and a rolling resistance): E and ν of
+// a soft DEM glass whose Rayleigh criterion admits Table 1's Δt.
+void use_hertz_mindlin(Model& model, RollingModel rolling) {
   MaterialTable& table = model.materials;
   table.contact_model = ContactModel::hertz_mindlin;
   table.clamp_normal = false;
@@ -73,10 +73,12 @@ void use_hertz_mindlin(Model& model, bool rolling) {
     m.poisson_ratio = m.wall_poisson_ratio = 0.3;
     m.rolling_friction = m.wall_rolling_friction = 0.1;
   }
-  if (rolling) table.rolling = RollingModel::constant;
+  table.rolling = rolling;
   model.build_contact_laws();
   log_line(std::string("the beads with Hertz–Mindlin (E = 5 MPa, ν = 0.3)") +
-           (rolling ? " and the constant rolling torque (μ_r = 0.1)" : ""));
+           (rolling == RollingModel::constant ? " and the constant rolling torque (μ_r = 0.1)"
+            : rolling == RollingModel::epsd   ? " and the EPSD rolling spring–dashpot (μ_r = 0.1, η_r = 0.3)"
+                                              : ""));
 }
 
 }  // namespace
@@ -118,7 +120,9 @@ int bench_command(const BenchOptions& options) {
       std::fprintf(stderr, "blendem: error: bench: --law is for the built-in beds; a run folder has its case's law\n");
       return kExitBadInput;
     }
-    use_hertz_mindlin(model, options.law == "hertz_mindlin+rolling");
+    use_hertz_mindlin(model, options.law == "hertz_mindlin+rolling" ? RollingModel::constant
+                             : options.law == "hertz_mindlin+epsd"  ? RollingModel::epsd
+                                                                    : RollingModel::none);
   }
   std::uint64_t rebuilds_before = 0;
   double wall = 0;

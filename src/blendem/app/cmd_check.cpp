@@ -151,6 +151,10 @@ void print_one_material(const Case& c) {
   if (model.materials.rolling == RollingModel::constant)
     std::printf("rolling resistance constant torque μ_r·R*·F_n, μ_r = %.3g with beads, %.3g with walls\n",
                 m.rolling_friction, m.wall_rolling_friction);
+  if (model.materials.rolling == RollingModel::epsd)
+    std::printf("rolling resistance EPSD spring–dashpot (k_r = 2.25·k_n·μ_r²·R*², capped at μ_r·R*·F_n), "
+                "μ_r = %.3g with beads, %.3g with walls, η_r = %.3g\n",
+                m.rolling_friction, m.wall_rolling_friction, model.materials.rolling_damping);
   if (model.materials.cohesion == CohesionModel::sjkr)
     std::printf("cohesion           simplified JKR (LIGGGHTS's sjkr): k_c = %.4g J/m³ with beads, %.4g with walls\n",
                 m.cohesion_energy_density, m.wall_cohesion_energy_density);

@@ -31,7 +31,8 @@ struct BenchOptions {
   std::string json_file, cache_dir;
   std::string from_run;  // benchmark the state of this run folder's checkpoint instead
   // The contact law of the bed or mixer: "linear" (Table 1), "hertz_mindlin"
-  // or "hertz_mindlin+rolling" (E = 5 MPa, ν = 0.3, μ_r = 0.1: the same beads).
+  // "hertz_mindlin+rolling" (the constant torque) or "hertz_mindlin+epsd"
+  // (E = 5 MPa, ν = 0.3, μ_r = 0.1: the same beads).
   std::string law = "linear";
   bool bidisperse = false;  // the bed of 1.5 and 3 mm beads (equal volumes, 8:1 by count)
 };

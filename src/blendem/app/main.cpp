@@ -77,9 +77,10 @@ int main(int argc, char** argv) {
                         "benchmark the state of a run folder's checkpoint (its case, walls and motion) instead: e.g.\n"
                         "the paper's mixer after `blendem run cases/paper/case_1-3.toml` stopped early; nothing is written");
   bench_cmd->add_option("--law", bench.law,
-                        "the contact law: linear (Table 1, default), hertz_mindlin or hertz_mindlin+rolling (E = 5 MPa,\n"
-                        "ν = 0.3, unclamped; with the constant rolling torque, μ_r = 0.1), on the same settled beds")
-      ->check(CLI::IsMember({"linear", "hertz_mindlin", "hertz_mindlin+rolling"}));
+                        "the contact law: linear (Table 1, default), hertz_mindlin, hertz_mindlin+rolling or\n"
+                        "hertz_mindlin+epsd (E = 5 MPa, ν = 0.3, unclamped; with the constant rolling torque or the\n"
+                        "EPSD rolling spring–dashpot, μ_r = 0.1, η_r = 0.3), on the same settled beds")
+      ->check(CLI::IsMember({"linear", "hertz_mindlin", "hertz_mindlin+rolling", "hertz_mindlin+epsd"}));
   bench_cmd->add_flag("--bidisperse", bench.bidisperse,
                       "the bed of Table 1 beads and beads of twice their diameter (equal volumes: eight small to one\n"
                       "large), mixed at random, settled once (cached)");

@@ -20,9 +20,10 @@
 namespace blendem {
 
 enum class ContactModel : std::uint8_t { linear, hertz_mindlin };
-// Rolling resistance: none, or a constant directional torque ("type A" of Ai
-// et al. 2011, LIGGGHTS's `cdt`).
-enum class RollingModel : std::uint8_t { none, constant };
+// Rolling resistance: none, a constant directional torque ("type A" of Ai
+// et al. 2011, LIGGGHTS's `cdt`), or the elastic–plastic spring–dashpot
+// ("type C", LIGGGHTS's `epsd`), which keeps a rolling spring per contact.
+enum class RollingModel : std::uint8_t { none, constant, epsd };
 // Cohesion: none, or the simplified JKR that LIGGGHTS ships (`cohesion sjkr`):
 // an attraction k_c·A over the area A where the two surfaces cross.
 enum class CohesionModel : std::uint8_t { none, sjkr };
@@ -39,7 +40,8 @@ struct ContactLaw {
   double effective_modulus = 0;        // Pa, E* = 1/((1−ν₁²)/E₁ + (1−ν₂²)/E₂) (Hertz–Mindlin)
   double effective_shear_modulus = 0;  // Pa, G* = 1/(2(2−ν₁)(1+ν₁)/E₁ + 2(2−ν₂)(1+ν₂)/E₂)
   RollingModel rolling = RollingModel::none;
-  double rolling_friction = 0;  // μ_r, dimensionless: the torque is μ_r·R*·k_n·δ
+  double rolling_friction = 0;  // μ_r, dimensionless: the torque is μ_r·R*·k_n·δ (EPSD: its cap)
+  double rolling_damping = 0;   // η_r, EPSD's dashpot as a fraction of critical, C_r = η_r·2·√(I_r·k_r)
   CohesionModel cohesion = CohesionModel::none;
   double cohesion_energy_density = 0;  // J/m³, k_c: the attraction is k_c·A
   double restitution = 0;  // e as given, for reports (the kernels use damping_factor)
@@ -112,6 +114,51 @@ BLENDEM_HD BLENDEM_FORCE_INLINE inline Vec3 constant_rolling_torque(double rolli
   return {rx - along * nx, ry - along * ny, rz - along * nz};
 }
 
+// The EPSD rolling spring–dashpot ("type C" of Ai et al. 2011, as LIGGGHTS's
+// `epsd` writes it). The rolling spring m (N·m, on the particle) is turned
+// into the tangent plane keeping its length, as the tangential spring is, then
+// advanced by −k_r·w_r·dt, w_r the relative spin w with its twist about n
+// removed, and capped at full mobilisation μ_r·R*·F_el (F_el = k_n·δ). Below
+// the cap a dashpot −C_r·w_r adds to it, at the cap none. k_r = 2.25·k_n·μ_r²·R*²,
+// C_r = η_r·2·√(I_r·k_r), I_r the pair's rolling inertia (rolling_inertia).
+// Selects, not branches, as contact_force's body.
+struct RollingParts {
+  double tx, ty, tz;  // N·m, the couple on the particle (the partner takes −)
+  double mx, my, mz;  // N·m, the rolling spring after this step
+};
+BLENDEM_HD BLENDEM_FORCE_INLINE inline RollingParts epsd_rolling_torque(
+    double rolling_friction, double rolling_damping, double effective_radius, double kn, double overlap,
+    double rolling_inertia, double nx, double ny, double nz, double wx, double wy, double wz, double dt, double m0x,
+    double m0y, double m0z) {
+  const double wn = wx * nx + wy * ny + wz * nz;
+  const double rx = wx - wn * nx, ry = wy - wn * ny, rz = wz - wn * nz;
+  const double old_length2 = m0x * m0x + m0y * m0y + m0z * m0z;
+  const double mn = m0x * nx + m0y * ny + m0z * nz;
+  double mx = m0x - mn * nx, my = m0y - mn * ny, mz = m0z - mn * nz;
+  const double new_length2 = mx * mx + my * my + mz * mz;
+  const double root = std::sqrt(old_length2 / new_length2);
+  const double rescale = ((old_length2 > 0) & (new_length2 > 0)) ? root : 1.0;
+  const double lever = rolling_friction * effective_radius;
+  const double kr = 2.25 * kn * lever * lever;
+  const double step = kr * dt;
+  mx = rescale * mx - step * rx, my = rescale * my - step * ry, mz = rescale * mz - step * rz;
+  const double limit = lever * kn * overlap;
+  const double m2 = mx * mx + my * my + mz * mz;
+  const bool full = m2 > limit * limit;
+  const double cap = limit / std::sqrt(m2);
+  mx = full ? cap * mx : mx, my = full ? cap * my : my, mz = full ? cap * mz : mz;
+  const double cr = full ? 0.0 : rolling_damping * 2.0 * std::sqrt(rolling_inertia * kr);
+  return {mx - cr * rx, my - cr * ry, mz - cr * rz, mx, my, mz};
+}
+
+// The rolling inertia of a pair, kg·m²: 1/(1/(I₁ + m₁R₁²) + 1/(I₂ + m₂R₂²)),
+// solid spheres (I + mR² = 1.4·m·R²), from the inverse masses; a wall: the
+// bead's own, inv_mass_j = 0.
+BLENDEM_HD BLENDEM_FORCE_INLINE inline double rolling_inertia(double inv_mass_i, double ri, double inv_mass_j,
+                                                             double rj) {
+  return 1.4 / (inv_mass_i / (ri * ri) + inv_mass_j / (rj * rj));
+}
+
 // The simplified JKR's areas, m²: where two spheres at centre distance r cross,
 // π/4·(−(r−R₁−R₂)(r+R₁−R₂)(r−R₁+R₂)(r+R₁+R₂))/r²; a sphere and a plane at
 // distance d from its centre, π·(R² − d²).
@@ -130,6 +177,7 @@ struct ContactGeometry {
   double effective_radius = 0;  // m, R* = R₁R₂/(R₁+R₂); a wall: the bead's R (Hertz–Mindlin)
   double effective_mass = 0;    // kg, m* = m₁m₂/(m₁+m₂); a wall: the bead's m (Hertz–Mindlin)
   Vec3 relative_spin{};         // rad/s, ω − ω_partner (rolling resistance)
+  double rolling_inertia = 0;   // kg·m², I_r (EPSD)
   double cohesion_area = 0;     // m², where the surfaces cross (cohesion)
 };
 
@@ -149,9 +197,10 @@ BLENDEM_HD BLENDEM_FORCE_INLINE inline ContactCoefficients coefficients_of(const
 }
 
 // Evaluates the contact and advances its tangential spring `tangential_disp`
-// (m, kept in the tangent plane) by one step of `dt` seconds.
+// (m, kept in the tangent plane) by one step of `dt` seconds, and with EPSD
+// its rolling spring `rolling_spring` (N·m).
 BLENDEM_HD inline ContactForce evaluate_contact(const ContactLaw& law, const ContactGeometry& g, double dt,
-                                                Vec3& tangential_disp) {
+                                                Vec3& tangential_disp, Vec3* rolling_spring = nullptr) {
   const Vec3 n = g.normal, v = g.relative_velocity;
   const ContactCoefficients c = coefficients_of(law, g);
   const double floor = law.clamp_normal ? 0.0 : -INFINITY;
@@ -167,6 +216,14 @@ BLENDEM_HD inline ContactForce evaluate_contact(const ContactLaw& law, const Con
   if (law.rolling == RollingModel::constant)
     out.rolling_torque = constant_rolling_torque(law.rolling_friction, g.effective_radius, c.kn * g.overlap, n.x, n.y,
                                                  n.z, g.relative_spin.x, g.relative_spin.y, g.relative_spin.z);
+  if (law.rolling == RollingModel::epsd && rolling_spring) {
+    Vec3& m = *rolling_spring;
+    const RollingParts r = epsd_rolling_torque(law.rolling_friction, law.rolling_damping, g.effective_radius, c.kn,
+                                               g.overlap, g.rolling_inertia, n.x, n.y, n.z, g.relative_spin.x,
+                                               g.relative_spin.y, g.relative_spin.z, dt, m.x, m.y, m.z);
+    m = {r.mx, r.my, r.mz};
+    out.rolling_torque = {r.tx, r.ty, r.tz};
+  }
   return out;
 }
 

@@ -28,6 +28,8 @@ struct ParticleView {
   Vec3* __restrict torque;
   const std::uint32_t* __restrict wall_set;  // per particle, into wall_pool (ParticleStore)
   WallSlots* __restrict wall_pool;
+  // With EPSD: the rolling springs of each wall set, beside wall_pool (null otherwise).
+  WallRolling* __restrict wall_rolling;
 };
 
 // One pair's contact, seen from row i (the pair's entry lists partner j > i).
@@ -51,8 +53,10 @@ BLENDEM_HD inline PairContact pair_contact_of(std::uint32_t i, std::uint32_t j, 
   const Vec3 d = p.position[i] - p.position[j];
   const double reach = Ri + Rj;
   const double dist2 = norm2(d);
+  const unsigned width = list.history_width;
   if (dist2 >= reach * reach || i == j) {  // a slot that pads the row lists the row itself
-    set_spring(list.springs, e, Vec3{});  // the contact opened: forget its history
+    set_spring(list.springs, e, Vec3{}, width);  // the contact opened: forget its history
+    if (width == kRollingHistory) set_spring(list.springs, e, Vec3{}, width, 3);
     return out;
   }
   const double dist = std::sqrt(dist2);
@@ -66,6 +70,8 @@ BLENDEM_HD inline PairContact pair_contact_of(std::uint32_t i, std::uint32_t j, 
   const bool hertz = law.model == ContactModel::hertz_mindlin, rolling = law.rolling != RollingModel::none;
   if (hertz || rolling) g.effective_radius = Ri * Rj / reach;
   if (rolling) g.relative_spin = p.angular_velocity[i] - p.angular_velocity[j];
+  const bool epsd = law.rolling == RollingModel::epsd && width == kRollingHistory;
+  if (epsd) g.rolling_inertia = rolling_inertia(p.inv_mass[i], Ri, p.inv_mass[j], Rj);
   if (hertz)  // the law's own γ, from m* (no η)
     g.effective_mass = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
   else if (nominal_masses)
@@ -74,9 +80,11 @@ BLENDEM_HD inline PairContact pair_contact_of(std::uint32_t i, std::uint32_t j, 
     g.damping = damping_coefficient(law, particle_damping_mass ? 0.5 * (1.0 / p.inv_mass[i] + 1.0 / p.inv_mass[j])
                                                                : 1.0 / (p.inv_mass[i] + p.inv_mass[j]));
   if (law.cohesion != CohesionModel::none) g.cohesion_area = sjkr_pair_area(dist, Ri, Rj);
-  Vec3 spring = spring_at(list.springs, e);
-  const ContactForce f = evaluate_contact(law, g, dt, spring);
-  set_spring(list.springs, e, spring);
+  Vec3 spring = spring_at(list.springs, e, width);
+  Vec3 rolling_spring = epsd ? spring_at(list.springs, e, width, 3) : Vec3{};
+  const ContactForce f = evaluate_contact(law, g, dt, spring, epsd ? &rolling_spring : nullptr);
+  set_spring(list.springs, e, spring, width);
+  if (epsd) set_spring(list.springs, e, rolling_spring, width, 3);
   out.touching = true;
   out.force = f.force;
   out.torque = cross(-Ri * n, f.tangential);
@@ -130,12 +138,15 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
     g.effective_radius = R;
     if (law.rolling != RollingModel::none)
       g.relative_spin = moving ? p.angular_velocity[i] - pose.angular_velocity : p.angular_velocity[i];
+    if (law.rolling == RollingModel::epsd) g.rolling_inertia = rolling_inertia(p.inv_mass[i], R, 0.0, 1.0);
     if (law.cohesion != CohesionModel::none) g.cohesion_area = sjkr_wall_area(R, d);
-    Vec3* slot = wall_spring_for(slots, static_cast<std::int16_t>(s));
-    Vec3 scratch;
-    Vec3& spring = slot ? *slot : scratch;
-    if (!slot) ++out.lost_histories;
-    const ContactForce f = evaluate_contact(law, g, dt, spring);
+    WallRolling* rolling = p.wall_rolling ? &p.wall_rolling[p.wall_set[i]] : nullptr;
+    const int k = wall_slot_for(slots, static_cast<std::int16_t>(s), rolling);
+    Vec3 scratch, rolling_scratch;
+    Vec3& spring = k >= 0 ? slots.spring[k] : scratch;
+    if (k < 0) ++out.lost_histories;
+    Vec3* rolling_spring = rolling ? (k >= 0 ? &rolling->spring[k] : &rolling_scratch) : nullptr;
+    const ContactForce f = evaluate_contact(law, g, dt, spring, rolling_spring);
     out.force += f.force;
     out.torque += cross(-R * n, f.tangential);
     if (law.rolling != RollingModel::none) out.torque += f.rolling_torque;

@@ -17,7 +17,8 @@ void Model::build_contact_laws() {
                              ? wall_material_law(materials, m, materials.wall_materials.at(body.material),
                                                  body.restitution, body.friction)
                              : wall_contact_law(m, body.restitution, body.friction, materials.clamp_normal,
-                                                materials.contact_model, materials.rolling, materials.cohesion));
+                                                materials.contact_model, materials.rolling, materials.cohesion,
+                                                materials.rolling_damping));
 }
 
 double body_distance_at_rest(const Model& model, unsigned body, Vec3 r_world) {

@@ -84,7 +84,8 @@ void prefetch_partners(const PairSliceIn& in, std::size_t s, std::size_t slices)
       in.list.live_width
           ? std::min(end, first + std::atomic_ref(in.list.live_width[s]).load(std::memory_order_relaxed) * kSliceRows)
           : end;
-  for (std::size_t e = 3 * std::size_t{first}; e < 3 * std::size_t{live_end}; e += 8)
+  const std::size_t w = in.list.history_width;
+  for (std::size_t e = w * first; e < w * live_end; e += 8)
     prefetch<true>(in.list.springs + e);
   // Past the touch width only the positions are read, while the pairs stay apart.
   const std::uint32_t touching_end =
@@ -148,7 +149,7 @@ void pair_forces(const Model& model, State& state) {
   in.uniform_radius = state.work.uniform_radius;
   in.clamp_normal = model.materials.clamp_normal;
   in.hertz_mindlin = model.materials.contact_model == ContactModel::hertz_mindlin;
-  in.rolling = model.materials.rolling == RollingModel::constant;
+  in.rolling = model.materials.rolling;
   in.cohesion = model.materials.cohesion == CohesionModel::sjkr;
   in.dt = model.time_step;
   const bool vectorised = load_slice_laws(in) && pair_slice_vectorised();

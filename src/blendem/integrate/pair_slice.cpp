@@ -27,6 +27,7 @@ bool load_slice_laws(PairSliceIn& in) {
     in.effective_modulus[l] = in.laws[l].effective_modulus;
     in.effective_shear_modulus[l] = in.laws[l].effective_shear_modulus;
     in.rolling_friction[l] = in.laws[l].rolling_friction;
+    in.rolling_damping[l] = in.laws[l].rolling_damping;
     in.cohesion_energy_density[l] = in.laws[l].cohesion_energy_density;
   }
   return true;
@@ -53,11 +54,16 @@ inline double masked(double v, std::uint64_t mask) {
 // gathers do not exist); with nominal masses η is the law's. With one radius
 // for all (kUniform) the partner's is not read, and the deepest contact is
 // taken by its overlap and divided once a row (below).
-template <bool kOneType, bool kNominal, bool kParticleMass, bool kUniform, bool kHertz, bool kRolling,
+template <bool kOneType, bool kNominal, bool kParticleMass, bool kUniform, bool kHertz, RollingModel kRoll,
           bool kCohesion>
 __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, std::uint32_t slice,
                                                          SliceSums& out) {
   constexpr std::uint32_t L = kSliceRows;
+  constexpr bool kRolling = kRoll != RollingModel::none, kEpsd = kRoll == RollingModel::epsd;
+  // The history of a slot: the tangential spring, and with EPSD the rolling one.
+  constexpr std::size_t W = kEpsd ? kRollingHistory : kTangentialHistory;
+  // With EPSD the rows' masses are read for the rolling inertia.
+  constexpr bool kRowMass = !kNominal || kEpsd;
   const ParticleView& p = in.particles;
   const std::uint16_t* __restrict type = p.type;
   const double* __restrict radius = p.radius;
@@ -72,6 +78,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
   const double* __restrict law_E = in.effective_modulus;
   const double* __restrict law_G = in.effective_shear_modulus;
   const double* __restrict law_mur = in.rolling_friction;
+  const double* __restrict law_etar = in.rolling_damping;
   const double* __restrict law_kc = in.cohesion_energy_density;
   const unsigned types = in.type_count;
   const double dt = in.dt;
@@ -98,7 +105,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
     xi_[l] = pos[3 * i], yi_[l] = pos[3 * i + 1], zi_[l] = pos[3 * i + 2];
     vxi_[l] = vel[3 * i], vyi_[l] = vel[3 * i + 1], vzi_[l] = vel[3 * i + 2];
     wxi_[l] = spin[3 * i], wyi_[l] = spin[3 * i + 1], wzi_[l] = spin[3 * i + 2];
-    if constexpr (!kNominal) mi_[l] = inv_mass[i];
+    if constexpr (kRowMass) mi_[l] = inv_mass[i];
   }
   // Zeroed in vector stores: as initialisers or as a loop that GCC turns into
   // memset, they became seven `rep stos` a slice, 3% of the pair phase
@@ -119,7 +126,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
   std::uint32_t live_after = touch_width;
   for (std::uint32_t k = 0; k < width; ++k) {
     const std::uint32_t* __restrict partners = in.list.neighbors + base + k * L;
-    double* __restrict spring = in.list.springs + 3 * (base + k * L);
+    double* __restrict spring = in.list.springs + W * (base + k * L);
     // A column past the slice's touch width held pairs apart at the build;
     // while they are still apart with zero springs, evaluating it would add
     // ±0 everywhere and store +0 over +0, so it is skipped: the same bits.
@@ -136,7 +143,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       }
       if (k < live_width) {
 #pragma omp simd reduction(| : held)
-        for (std::uint32_t v = 0; v < 3 * L; ++v) held |= std::bit_cast<std::uint64_t>(spring[v]);
+        for (std::uint32_t v = 0; v < W * L; ++v) held |= std::bit_cast<std::uint64_t>(spring[v]);
       }
       if ((touch | held) == 0) continue;
       // Evaluated, the column keeps a spring only where a pair touches.
@@ -192,10 +199,19 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
 #include "blendem/contact/contact_force_body.inc"
 
       // The rolling couple on the row (the partner takes −).
-      const Vec3 couple = kRolling ? constant_rolling_torque(law_mur[law], r_eff, c.kn * overlap, nx, ny, nz,
-                                                             wix - wjx, wiy - wjy, wiz - wjz)
-                                   : Vec3{};
-      const double mrx = couple.x, mry = couple.y, mrz = couple.z;
+      double mrx = 0, mry = 0, mrz = 0;
+      RollingParts roll{};
+      if constexpr (kEpsd) {
+        const double inertia = rolling_inertia(mi_[l], Ri, inv_mass[j], Rj);
+        roll = epsd_rolling_torque(law_mur[law], law_etar[law], r_eff, c.kn, overlap, inertia, nx, ny, nz,
+                                   wix - wjx, wiy - wjy, wiz - wjz, dt, spring[3 * L + l], spring[4 * L + l],
+                                   spring[5 * L + l]);
+        mrx = roll.tx, mry = roll.ty, mrz = roll.tz;
+      } else if constexpr (kRolling) {
+        const Vec3 couple =
+            constant_rolling_torque(law_mur[law], r_eff, c.kn * overlap, nx, ny, nz, wix - wjx, wiy - wjy, wiz - wjz);
+        mrx = couple.x, mry = couple.y, mrz = couple.z;
+      }
 
       // A pair apart keeps a zero spring and adds +0, which changes no sum
       // that starts at +0. Masks rather than selects: GCC turns this many
@@ -204,6 +220,11 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       spring[l] = masked(sx, mask);
       spring[L + l] = masked(sy, mask);
       spring[2 * L + l] = masked(sz, mask);
+      if constexpr (kEpsd) {
+        spring[3 * L + l] = masked(roll.mx, mask);
+        spring[4 * L + l] = masked(roll.my, mask);
+        spring[5 * L + l] = masked(roll.mz, mask);
+      }
       const double cfx = masked(fn * nx + ftx, mask), cfy = masked(fn * ny + fty, mask),
                    cfz = masked(fn * nz + ftz, mask);
       // The tangential force's torque, then the rolling couple on top (as the scalar kernel adds it).
@@ -299,7 +320,7 @@ void evaluate_pair_slice_scalar(const PairSliceIn& in, std::uint32_t slice, Slic
 namespace {
 
 // The case's switches picked once a slice: the template with no test left in its loop.
-template <bool kHertz, bool kRolling, bool kCohesion>
+template <bool kHertz, RollingModel kRolling, bool kCohesion>
 __attribute__((always_inline)) inline void dispatch_rows(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) {
   const bool one = in.type_count == 1, nominal = in.nominal_masses, mean = in.particle_damping_mass;
   const bool uniform = in.uniform_radius > 0;
@@ -325,30 +346,37 @@ __attribute__((always_inline)) inline void dispatch_rows(const PairSliceIn& in, 
   BLENDEM_SIMD_CLONES void name(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) { \
     dispatch_rows<hertz, rolling, cohesion>(in, slice, out);                           \
   }
-BLENDEM_LAW_ENTRY(linear_rows, false, false, false)
-BLENDEM_LAW_ENTRY(linear_rolling_rows, false, true, false)
-BLENDEM_LAW_ENTRY(linear_cohesion_rows, false, false, true)
-BLENDEM_LAW_ENTRY(linear_rolling_cohesion_rows, false, true, true)
-BLENDEM_LAW_ENTRY(hertz_rows, true, false, false)
-BLENDEM_LAW_ENTRY(hertz_rolling_rows, true, true, false)
-BLENDEM_LAW_ENTRY(hertz_cohesion_rows, true, false, true)
-BLENDEM_LAW_ENTRY(hertz_rolling_cohesion_rows, true, true, true)
+constexpr RollingModel kNoRolling = RollingModel::none, kConstantRolling = RollingModel::constant,
+                       kEpsdRolling = RollingModel::epsd;
+BLENDEM_LAW_ENTRY(linear_rows, false, kNoRolling, false)
+BLENDEM_LAW_ENTRY(linear_rolling_rows, false, kConstantRolling, false)
+BLENDEM_LAW_ENTRY(linear_epsd_rows, false, kEpsdRolling, false)
+BLENDEM_LAW_ENTRY(linear_cohesion_rows, false, kNoRolling, true)
+BLENDEM_LAW_ENTRY(linear_rolling_cohesion_rows, false, kConstantRolling, true)
+BLENDEM_LAW_ENTRY(linear_epsd_cohesion_rows, false, kEpsdRolling, true)
+BLENDEM_LAW_ENTRY(hertz_rows, true, kNoRolling, false)
+BLENDEM_LAW_ENTRY(hertz_rolling_rows, true, kConstantRolling, false)
+BLENDEM_LAW_ENTRY(hertz_epsd_rows, true, kEpsdRolling, false)
+BLENDEM_LAW_ENTRY(hertz_cohesion_rows, true, kNoRolling, true)
+BLENDEM_LAW_ENTRY(hertz_rolling_cohesion_rows, true, kConstantRolling, true)
+BLENDEM_LAW_ENTRY(hertz_epsd_cohesion_rows, true, kEpsdRolling, true)
 #undef BLENDEM_LAW_ENTRY
+
+using RowsEntry = void (*)(const PairSliceIn&, std::uint32_t, SliceSums&);
+// [Hertz–Mindlin][rolling: none, constant, EPSD][cohesion]
+constexpr RowsEntry kRowsEntries[2][3][2] = {
+    {{linear_rows, linear_cohesion_rows},
+     {linear_rolling_rows, linear_rolling_cohesion_rows},
+     {linear_epsd_rows, linear_epsd_cohesion_rows}},
+    {{hertz_rows, hertz_cohesion_rows},
+     {hertz_rolling_rows, hertz_rolling_cohesion_rows},
+     {hertz_epsd_rows, hertz_epsd_cohesion_rows}},
+};
 
 }  // namespace
 
 void evaluate_pair_slice(const PairSliceIn& in, std::uint32_t slice, SliceSums& out) {
-  const int extras = (in.rolling ? 1 : 0) + (in.cohesion ? 2 : 0);
-  if (in.hertz_mindlin) {
-    if (extras == 0) return hertz_rows(in, slice, out);
-    if (extras == 1) return hertz_rolling_rows(in, slice, out);
-    if (extras == 2) return hertz_cohesion_rows(in, slice, out);
-    return hertz_rolling_cohesion_rows(in, slice, out);
-  }
-  if (extras == 0) return linear_rows(in, slice, out);
-  if (extras == 1) return linear_rolling_rows(in, slice, out);
-  if (extras == 2) return linear_cohesion_rows(in, slice, out);
-  linear_rolling_cohesion_rows(in, slice, out);
+  kRowsEntries[in.hertz_mindlin][static_cast<int>(in.rolling)][in.cohesion](in, slice, out);
 }
 
 }  // namespace blendem

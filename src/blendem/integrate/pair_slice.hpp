@@ -24,9 +24,9 @@ struct PairSliceIn {
   // The laws' numbers as plain arrays, which the SIMD lanes can gather.
   double stiffness[kSliceLaws], damping_factor[kSliceLaws], friction[kSliceLaws], nominal_damping[kSliceLaws];
   double effective_modulus[kSliceLaws], effective_shear_modulus[kSliceLaws], rolling_friction[kSliceLaws],
-      cohesion_energy_density[kSliceLaws];
+      rolling_damping[kSliceLaws], cohesion_energy_density[kSliceLaws];
   bool hertz_mindlin = false;  // the laws are Hertz–Mindlin (every pair's: MaterialTable)
-  bool rolling = false;        // with the constant rolling torque (every pair's)
+  RollingModel rolling = RollingModel::none;  // every pair's (EPSD: the list's history holds the rolling spring)
   bool cohesion = false;       // with the simplified JKR cohesion (every pair's)
   bool particle_damping_mass = false;
   bool nominal_masses = true;

@@ -24,7 +24,7 @@ inline ParticleView view_of(ParticleStore& p) {
   return {p.type.data(),     p.radius.data(),   p.inv_mass.data(),
           p.position.data(), p.velocity.data(), p.angular_velocity.data(),
           p.force.data(),    p.torque.data(),   p.wall_set.data(),
-          p.wall_pool.data()};
+          p.wall_pool.data(), p.rolling_history ? p.wall_rolling.data() : nullptr};
 }
 
 // The blocks of kReduceBlock particles, as an OpenMP loop's signed count.

@@ -119,6 +119,18 @@ void prepare(const Model& model, State& state) {
     max_radius = std::max(max_radius, r);
     if (r != w.uniform_radius) w.uniform_radius = 0;
   }
+  // The history the law needs: with EPSD a rolling spring beside each
+  // tangential one, in the list and in the wall slots.
+  const bool epsd = model.materials.rolling == RollingModel::epsd;
+  const unsigned width = epsd ? kRollingHistory : kTangentialHistory;
+  NeighborList& list = state.neighbors;
+  if (list.slice_start.empty())
+    list.history_width = width;
+  else if (list.history_width != width)
+    throw std::invalid_argument(epsd ? "the contacts hold no rolling springs, and the case's EPSD rolling resistance needs them"
+                                     : "the contacts hold rolling springs, and the case has no EPSD rolling resistance");
+  state.particles.rolling_history = epsd;
+  state.particles.wall_rolling.resize(epsd ? state.particles.wall_pool.size() : 0);
   w.deepest_since_look = w.deepest_of_run = OverlapRecord{};
   w.overlap_excursions = w.longest_overlap_excursion = 0;
   w.grid.configure(model.domain_min, model.domain_max, 2 * max_radius + model.neighbor.skin);

@@ -54,7 +54,7 @@ void provide_wall_sets(const Model& model, State& state, const double* turned, b
   for (std::size_t b = 0; b < blocks; ++b) first[b + 1] += first[b];
   if (first[blocks] == 0) return;
   const std::size_t old_size = p.wall_pool.size();
-  p.wall_pool.resize(old_size + first[blocks]);
+  p.grow_wall_pool(old_size + first[blocks]);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     if (first[b + 1] == first[b]) continue;  // most blocks, most steps

@@ -13,8 +13,9 @@ namespace {
 
 constexpr Range kRestitution{0, 1, true, false};  // e in (0, 1]
 constexpr Range kPoisson{-1, 0.5, true, true};    // ν in (−1, 0.5)
-const std::vector<std::string> kSwitchKeys{"contact_law", "rolling_resistance", "cohesion", "normal_force_clamp",
-                                           "damping_mass"};
+const std::vector<std::string> kSwitchKeys{"contact_law",        "rolling_resistance", "rolling_damping",
+                                           "cohesion",           "normal_force_clamp", "damping_mass"};
+const std::string kRollingLaws = "rolling_resistance = \"constant\" or \"epsd\"";
 
 // A key of one contact law given with another: refused, naming both.
 void refuse_other_law(CaseTable& t, const std::vector<std::string>& keys, const std::string& law,
@@ -23,8 +24,8 @@ void refuse_other_law(CaseTable& t, const std::vector<std::string>& keys, const 
     if (t.has(key)) t.fail(key, "is a key of contact_law = \"" + belongs + "\", not of \"" + law + "\"");
 }
 
-// The laws every pair shares: contact_law, rolling_resistance, cohesion,
-// normal_force_clamp and damping_mass.
+// The laws every pair shares: contact_law, rolling_resistance (with EPSD's
+// rolling_damping), cohesion, normal_force_clamp and damping_mass.
 void read_switches(CaseTable& t, MaterialTable& table) {
   const std::string law = t.choice("contact_law", "linear", {"linear", "hertz_mindlin"});
   const bool hertz = law == "hertz_mindlin";
@@ -35,9 +36,14 @@ void read_switches(CaseTable& t, MaterialTable& table) {
     table.damping_mass = t.choice("damping_mass", "effective", {"effective", "particle"}) == "particle"
                              ? DampingMass::particle
                              : DampingMass::effective;
-  table.rolling =
-      t.choice("rolling_resistance", "none", {"none", "constant"}) == "constant" ? RollingModel::constant
-                                                                                 : RollingModel::none;
+  const std::string rolling = t.choice("rolling_resistance", "none", {"none", "constant", "epsd"});
+  table.rolling = rolling == "epsd"       ? RollingModel::epsd
+                  : rolling == "constant" ? RollingModel::constant
+                                          : RollingModel::none;
+  if (table.rolling == RollingModel::epsd)
+    table.rolling_damping = t.number("rolling_damping", table.rolling_damping, non_negative());
+  else if (t.has("rolling_damping"))
+    t.fail("rolling_damping", "is a key of rolling_resistance = \"epsd\", not of \"" + rolling + "\"");
   if (t.choice("cohesion", "none", {"none", "sjkr"}) == "sjkr") {
     if (!hertz)
       t.fail("cohesion", "\"sjkr\" needs contact_law = \"hertz_mindlin\": on the linear spring its attraction "
@@ -68,14 +74,16 @@ void read_values(CaseTable& t, const MaterialTable& table, Material& m, const st
   m.friction = t.number("friction", m.friction, non_negative());
   m.wall_restitution = t.number("wall_restitution", m.wall_restitution, kRestitution);
   m.wall_friction = t.number("wall_friction", m.wall_friction, non_negative());
-  if (table.rolling == RollingModel::constant) {
+  if (table.rolling != RollingModel::none) {
     if (!t.has("rolling_friction"))
-      t.fail("", "rolling_resistance = \"constant\" needs rolling_friction (μ_r, dimensionless)");
+      t.fail("", std::string("rolling_resistance = \"") +
+                     (table.rolling == RollingModel::epsd ? "epsd" : "constant") +
+                     "\" needs rolling_friction (μ_r, dimensionless)");
     m.rolling_friction = t.number("rolling_friction", 0, non_negative());
     m.wall_rolling_friction = t.number("wall_rolling_friction", m.rolling_friction, non_negative());
   } else {
     for (const char* key : {"rolling_friction", "wall_rolling_friction"})
-      if (t.has(key)) t.fail(key, "is a key of rolling_resistance = \"constant\"; " + none_here);
+      if (t.has(key)) t.fail(key, "is a key of " + kRollingLaws + "; " + none_here);
   }
   if (table.cohesion == CohesionModel::sjkr) {
     if (!t.has("cohesion_energy_density")) t.fail("", "cohesion = \"sjkr\" needs cohesion_energy_density (J/m³)");
@@ -127,7 +135,7 @@ void read_interactions(CaseTable& root, MaterialTable& table) {
     if (t.has("friction")) in.friction = t.number("friction", 0, non_negative());
     if (t.has("rolling_friction")) {
       if (table.rolling == RollingModel::none)
-        t.fail("rolling_friction", "is a key of rolling_resistance = \"constant\"; " + none_here);
+        t.fail("rolling_friction", "is a key of " + kRollingLaws + "; " + none_here);
       in.rolling_friction = t.number("rolling_friction", 0, non_negative());
     }
     if (t.has("cohesion_energy_density")) {

@@ -166,7 +166,8 @@ void write_checkpoint(const std::string& path, const State& state, std::uint64_t
   // not depend on the kernels' vector width.
   const std::size_t rows = list.row_count();
   std::vector<std::uint32_t> offsets, partner, partner_id;
-  std::vector<Vec3> springs;
+  std::vector<Vec3> springs, rolling_springs;
+  const bool rolling = list.history_width == kRollingHistory;
   if (!list.slice_start.empty()) {
     offsets.assign(rows + 1, 0);
     for (std::size_t i = 0; i < rows; ++i) offsets[i + 1] = offsets[i] + list.row_length[i];
@@ -175,6 +176,7 @@ void write_checkpoint(const std::string& path, const State& state, std::uint64_t
       for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
         partner.push_back(list.neighbors[list.slot(i, k)]);
         springs.push_back(list.spring(list.slot(i, k)));
+        if (rolling) rolling_springs.push_back(list.rolling_spring(list.slot(i, k)));
       }
   }
   w.put_array(offsets);
@@ -192,6 +194,18 @@ void write_checkpoint(const std::string& path, const State& state, std::uint64_t
   w.put(state.diagnostics.max_overlap_fraction);
   w.put(state.diagnostics.max_speed);
   w.put(state.overlap_beyond_steps);  // from version 3
+  // From version 4: the contacts' history width, and with the EPSD rolling
+  // resistance the rolling springs, of the wall slots and of the list's entries.
+  w.put(std::uint32_t{list.history_width});
+  if (rolling) {
+    std::vector<Vec3> slot_rolling(p.size() * kWallSlots);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const WallRolling r = p.wall_rolling_of(i);
+      for (int s = 0; s < kWallSlots; ++s) slot_rolling[i * kWallSlots + s] = r.spring[s];
+    }
+    w.put_array(slot_rolling);
+    w.put_array(rolling_springs);
+  }
 
   const std::vector<char>& payload = w.bytes();
   const std::vector<char> folder = record_bytes(record);
@@ -290,19 +304,6 @@ std::optional<FolderRecord> read_checkpoint(const std::string& path, std::uint64
   std::vector<Vec3> slot_spring;
   r.get_array(slot_shape, n * kWallSlots);
   r.get_array(slot_spring, n * kWallSlots);
-  p.wall_set.assign(n, kNoWallSet);
-  p.wall_pool.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    WallSlots slots;
-    for (int s = 0; s < kWallSlots; ++s) {
-      const std::size_t k = i * kWallSlots + s;
-      if (slot_shape[k] < kNoShape || slot_shape[k] >= static_cast<std::int32_t>(kMaxWallShapes))
-        throw InputError(path + ": corrupt checkpoint (wall slot)");
-      slots.shape[s] = static_cast<std::int16_t>(slot_shape[k]);
-      slots.spring[s] = slot_spring[k];
-    }
-    p.set_wall_slots(i, slots);
-  }
   NeighborList& list = s.neighbors;
   r.get(list.skin);
   std::vector<std::uint32_t> offsets, partner, partner_id;
@@ -319,7 +320,33 @@ std::optional<FolderRecord> read_checkpoint(const std::string& path, std::uint64
   r.get(s.diagnostics.max_overlap_fraction);
   r.get(s.diagnostics.max_speed);
   if (version >= 3) r.get(s.overlap_beyond_steps);
+  std::uint32_t width = kTangentialHistory;
+  if (version >= 4) r.get(width);
+  if (width != kTangentialHistory && width != kRollingHistory)
+    throw InputError(path + ": corrupt checkpoint (history width)");
+  std::vector<Vec3> slot_rolling, rolling_springs;
+  if (width == kRollingHistory) {
+    r.get_array(slot_rolling, n * kWallSlots);
+    r.get_array(rolling_springs, entries);
+  }
   if (!r.done()) throw InputError(path + ": corrupt checkpoint (trailing bytes)");
+  p.wall_set.assign(n, kNoWallSet);
+  p.wall_pool.clear();
+  p.wall_rolling.clear();
+  p.rolling_history = width == kRollingHistory;
+  for (std::size_t i = 0; i < n; ++i) {
+    WallRolling rolling;
+    for (int s = 0; p.rolling_history && s < kWallSlots; ++s) rolling.spring[s] = slot_rolling[i * kWallSlots + s];
+    WallSlots slots;
+    for (int s = 0; s < kWallSlots; ++s) {
+      const std::size_t k = i * kWallSlots + s;
+      if (slot_shape[k] < kNoShape || slot_shape[k] >= static_cast<std::int32_t>(kMaxWallShapes))
+        throw InputError(path + ": corrupt checkpoint (wall slot)");
+      slots.shape[s] = static_cast<std::int16_t>(slot_shape[k]);
+      slots.spring[s] = slot_spring[k];
+    }
+    p.set_wall_slots(i, slots, rolling);
+  }
   // The checksum catches damage; these catch a file that is consistent but wrong.
   if (offsets.front() != 0 || offsets.back() != entries) throw InputError(path + ": corrupt checkpoint (neighbor list)");
   for (std::size_t i = 0; i < n; ++i)
@@ -336,17 +363,21 @@ std::optional<FolderRecord> read_checkpoint(const std::string& path, std::uint64
   // A checkpoint of an older blendem lists each pair from both sides: the
   // upper side's entry is the exact negative of the lower's, and goes.
   std::vector<std::uint32_t> half_offsets(n + 1, 0), half_partner;
-  std::vector<Vec3> half_springs;
+  std::vector<Vec3> half_springs, half_rolling;
   half_partner.reserve(entries), half_springs.reserve(entries);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k)
-      if (partner[k] > i) half_partner.push_back(partner[k]), half_springs.push_back(springs[k]);
+      if (partner[k] > i) {
+        half_partner.push_back(partner[k]), half_springs.push_back(springs[k]);
+        if (p.rolling_history) half_rolling.push_back(rolling_springs[k]);
+      }
     half_offsets[i + 1] = static_cast<std::uint32_t>(half_partner.size());
   }
+  list.history_width = width;
   // The rows' touching pairs at the build decide their lanes, and so the
   // order of the sums: found again, the lanes are those of the build.
   set_rows(half_offsets, half_partner, half_springs, list,
-           touching_at_build(half_offsets, half_partner, list.built_at, p.radius));
+           touching_at_build(half_offsets, half_partner, list.built_at, p.radius), half_rolling);
   state = std::move(s);
   return record;
 }

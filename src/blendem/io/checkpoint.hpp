@@ -14,7 +14,7 @@ namespace blendem {
 
 // 2: the folder record; 3: the overlap guard's count (State::overlap_beyond_steps).
 // Versions 1 and 2 are still read (without them).
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+inline constexpr std::uint32_t kCheckpointVersion = 4;  // 4: the history width and EPSD's rolling springs
 
 // What the run folder held when the checkpoint was written: a resume checks
 // the folder against it before it continues, so that a checkpoint copied in

@@ -87,7 +87,7 @@ void lay_out_slices(NeighborList& list) {
   }
   list.entries = entries;
   size_for_reuse(list.neighbors, slots);
-  size_for_reuse(list.springs, 3 * slots);
+  size_for_reuse(list.springs, std::size_t{list.history_width} * slots);
 }
 
 
@@ -133,10 +133,11 @@ void measure_live_width(NeighborList& list) {
     const std::uint32_t first = list.slice_start[s];
     const std::uint32_t width = (list.slice_start[s + 1] - first) / kSliceRows;
     const std::uint32_t floor = touch ? std::min(list.touch_width[s], width) : 0;
-    const double* spring = list.springs.data() + 3 * std::size_t{first};
+    const std::size_t w = list.history_width;
+    const double* spring = list.springs.data() + w * first;
     auto holds_spring = [&](std::uint32_t k) {
-      const double* column = spring + 3 * kSliceRows * k;
-      return std::any_of(column, column + 3 * kSliceRows, [](double x) { return x != 0; });
+      const double* column = spring + w * kSliceRows * k;
+      return std::any_of(column, column + w * kSliceRows, [](double x) { return x != 0; });
     };
     std::uint32_t live = width;
     while (live > floor && !holds_spring(live - 1)) --live;
@@ -166,7 +167,10 @@ std::vector<std::uint8_t> touching_at_build(std::span<const std::uint32_t> offse
 }
 
 void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint32_t> partner,
-              std::span<const Vec3> spring, NeighborList& list, std::span<const std::uint8_t> touching) {
+              std::span<const Vec3> spring, NeighborList& list, std::span<const std::uint8_t> touching,
+              std::span<const Vec3> rolling) {
+  const unsigned w = list.history_width;
+  const bool with_rolling = w == kRollingHistory && !rolling.empty();
   const std::size_t n = offsets.empty() ? 0 : offsets.size() - 1;
   list.row_length.resize(n);
   // Without one count a row, the lanes are dealt by length alone and the
@@ -180,7 +184,8 @@ void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint3
     pad_lane(list, list.row_lane[i]);
     for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
       list.neighbors[list.slot(i, k)] = partner[offsets[i] + k];
-      set_spring(list.springs.data(), list.slot(i, k), spring[offsets[i] + k]);
+      set_spring(list.springs.data(), list.slot(i, k), spring[offsets[i] + k], w);
+      if (with_rolling) set_spring(list.springs.data(), list.slot(i, k), rolling[offsets[i] + k], w, 3);
     }
   }
   pad_tail(list);
@@ -205,7 +210,7 @@ void collect_springs(const NeighborList& list, SpringCarry& carry) {
   // Whether slot e of row `row` holds a live spring that the row's side keeps
   // (padding lists the row itself, so it never does).
   auto live = [&](std::size_t e, std::uint32_t row) {
-    return list.neighbors[e] > row && norm2(list.spring(e)) != 0;
+    return list.neighbors[e] > row && list.holds_history(e);
   };
   carry.offsets.assign(n + 1, 0);
 #pragma omp parallel for schedule(static)
@@ -224,6 +229,11 @@ void collect_springs(const NeighborList& list, SpringCarry& carry) {
   for (std::size_t i = 0; i < n; ++i) carry.offsets[i + 1] += carry.offsets[i];
   size_for_reuse(carry.partner, carry.offsets[n]);
   size_for_reuse(carry.spring, carry.offsets[n]);
+  const bool with_rolling = list.history_width == kRollingHistory;
+  if (with_rolling)
+    size_for_reuse(carry.rolling, carry.offsets[n]);
+  else
+    carry.rolling.clear();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t s = 0; s < slices; ++s) {
     const std::size_t base = list.slice_start[s];
@@ -240,6 +250,7 @@ void collect_springs(const NeighborList& list, SpringCarry& carry) {
         if (row == kNoRow || !live(e, row)) continue;
         carry.partner[next[l]] = list.neighbors[e];
         carry.spring[next[l]] = list.spring(e);
+        if (with_rolling) carry.rolling[next[l]] = list.rolling_spring(e);
         ++next[l];
       }
   }

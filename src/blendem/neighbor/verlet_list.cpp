@@ -177,7 +177,7 @@ std::size_t NeighborList::bytes() const {
 }
 
 std::size_t SpringCarry::bytes() const {
-  return capacity_bytes(offsets) + capacity_bytes(partner) + capacity_bytes(spring);
+  return capacity_bytes(offsets) + capacity_bytes(partner) + capacity_bytes(spring) + capacity_bytes(rolling);
 }
 
 void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, std::span<const double> radius,
@@ -242,6 +242,8 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
   zero_springs(list);
 
   const bool has_history = carry.offsets.size() == n + 1;
+  const unsigned width = list.history_width;
+  const bool with_rolling = width == kRollingHistory && carry.rolling.size() == carry.spring.size();
   auto old_of = [&](std::uint32_t j) { return old_index.empty() ? j : old_index[j]; };
   // Row i's entries (its partners `row[0 .. length)`) and their springs; with
   // `touching_only`, only the entries whose `touch` is set take theirs.
@@ -262,7 +264,10 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
       const std::uint32_t owner = own_side ? old_i : old_j, partner = own_side ? old_j : old_i;
       for (std::uint32_t p = carry.offsets[owner]; p < carry.offsets[owner + 1]; ++p)
         if (carry.partner[p] == partner) {
-          set_spring(list.springs.data(), list.slot(i, q), own_side ? carry.spring[p] : mirrored(carry.spring[p]));
+          const std::size_t e = list.slot(i, q);
+          set_spring(list.springs.data(), e, own_side ? carry.spring[p] : mirrored(carry.spring[p]), width);
+          if (with_rolling)
+            set_spring(list.springs.data(), e, own_side ? carry.rolling[p] : mirrored(carry.rolling[p]), width, 3);
           break;
         }
     }

@@ -13,11 +13,13 @@
 // rows of each window of kLaneWindow consecutive particles are dealt to the
 // window's lanes longest first.
 //
-// Each entry carries the tangential spring of its contact, seen from the row,
-// stored likewise by component ([slice][k][x, y, z][lane]), so that a lane's
-// three components are three unit-stride vectors. The partner's side of the
-// spring is its exact negative (both sides would evaluate the same expressions
-// with the normal reversed), so it is not stored.
+// Each entry carries the history of its contact, seen from the row, stored
+// likewise by component ([slice][k][component][lane]), so that a lane's
+// components are unit-stride vectors. The law gives the history its width
+// (NeighborList::history_width): the tangential spring (x, y, z), and with
+// the EPSD rolling resistance its rolling spring after it (x, y, z). The
+// partner's side is its exact negative (both sides would evaluate the same
+// expressions with the normal reversed), so it is not stored.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -43,6 +45,9 @@ struct ListView {
   const std::uint32_t* __restrict slice_start;
   const std::uint32_t* __restrict neighbors;
   double* __restrict springs;
+  // Doubles of history per slot: kTangentialHistory, or kRollingHistory with
+  // the EPSD rolling spring.
+  unsigned history_width;
   // Per slice: its columns from this one on held no touching pair at the
   // build (null: unknown, every column may touch).
   const std::uint32_t* __restrict touch_width;
@@ -56,16 +61,24 @@ BLENDEM_HD inline std::size_t slot_of(const std::uint32_t* row_lane, const std::
   const std::uint32_t lane = row_lane[row];
   return slice_start[lane / kSliceRows] + static_cast<std::size_t>(k) * kSliceRows + lane % kSliceRows;
 }
-// Index of component c (0, 1, 2) of slot e's spring.
-BLENDEM_HD inline std::size_t spring_index(std::size_t e, unsigned c) {
+// A slot's history: the tangential spring (m), and after it, with the EPSD
+// rolling resistance, the rolling spring (N·m).
+inline constexpr unsigned kTangentialHistory = 3;
+inline constexpr unsigned kRollingHistory = 6;
+// Index of component c (0 .. width − 1) of slot e's history.
+BLENDEM_HD inline std::size_t spring_index(std::size_t e, unsigned c, unsigned width) {
   const std::size_t lane = e % kSliceRows;
-  return 3 * (e - lane) + c * kSliceRows + lane;
+  return width * (e - lane) + c * kSliceRows + lane;
 }
-BLENDEM_HD inline Vec3 spring_at(const double* springs, std::size_t e) {
-  return {springs[spring_index(e, 0)], springs[spring_index(e, 1)], springs[spring_index(e, 2)]};
+// The three components of slot e's history from component `first` on
+// (0: the tangential spring; 3: the rolling spring).
+BLENDEM_HD inline Vec3 spring_at(const double* springs, std::size_t e, unsigned width, unsigned first = 0) {
+  return {springs[spring_index(e, first, width)], springs[spring_index(e, first + 1, width)],
+          springs[spring_index(e, first + 2, width)]};
 }
-BLENDEM_HD inline void set_spring(double* springs, std::size_t e, Vec3 s) {
-  springs[spring_index(e, 0)] = s.x, springs[spring_index(e, 1)] = s.y, springs[spring_index(e, 2)] = s.z;
+BLENDEM_HD inline void set_spring(double* springs, std::size_t e, Vec3 s, unsigned width, unsigned first = 0) {
+  springs[spring_index(e, first, width)] = s.x, springs[spring_index(e, first + 1, width)] = s.y,
+  springs[spring_index(e, first + 2, width)] = s.z;
 }
 
 struct NeighborList {
@@ -74,7 +87,10 @@ struct NeighborList {
   std::vector<std::uint32_t> lane_row;     // slices · kSliceRows: each lane's row, or kNoRow
   std::vector<std::uint32_t> slice_start;  // slices + 1: first slot of each slice
   std::vector<std::uint32_t> neighbors;    // per slot: partner's array index (padding: the row itself)
-  std::vector<double> springs;             // 3 per slot, m: tangential spring; zero when not in contact
+  // history_width per slot: the tangential spring (m), then the rolling
+  // spring (N·m) with EPSD; zero when not in contact.
+  std::vector<double> springs;
+  unsigned history_width = kTangentialHistory;
   // Per slice: the most touching pairs any of its rows had at the build
   // (each row lists those first), so that the kernel may skip the columns
   // after them that are still apart. Empty when unknown (set_rows).
@@ -116,10 +132,15 @@ struct NeighborList {
   std::size_t slot(std::size_t row, std::uint32_t k) const {
     return slot_of(row_lane.data(), slice_start.data(), row, k);
   }
-  Vec3 spring(std::size_t slot) const { return spring_at(springs.data(), slot); }
+  Vec3 spring(std::size_t slot) const { return spring_at(springs.data(), slot, history_width); }
+  // The rolling spring of a slot (zero without one).
+  Vec3 rolling_spring(std::size_t slot) const {
+    return history_width == kRollingHistory ? spring_at(springs.data(), slot, history_width, 3) : Vec3{};
+  }
+  bool holds_history(std::size_t slot) const { return norm2(spring(slot)) != 0 || norm2(rolling_spring(slot)) != 0; }
   ListView view() {
     return {row_length.data(), row_lane.data(),    lane_row.data(),
-            slice_start.data(), neighbors.data(),   springs.data(),
+            slice_start.data(), neighbors.data(),   springs.data(),  history_width,
             touch_width.size() == slice_count() ? touch_width.data() : nullptr,
             live_width.size() == slice_count() ? live_width.data() : nullptr};
   }
@@ -127,14 +148,16 @@ struct NeighborList {
 };
 
 // Lays out rows given as compressed rows (offsets[i] .. offsets[i + 1] of
-// `partner` and `spring`) as `list`'s slices; built_at and skin are left alone.
+// `partner`, `spring` and, with a rolling history, `rolling`) as `list`'s
+// slices, of the list's history width; built_at and skin are left alone.
 // For tests and for reading a checkpoint, which keeps the compressed form.
 // With each row's touching pairs at the build (`touching`, one per row), the
 // rows take the lanes and the slices the touch widths that the build gave
 // them, and so every sum its order: what a resumed run needs to stay bitwise
 // on the uninterrupted one. Without, the lanes are dealt by length alone.
 void set_rows(std::span<const std::uint32_t> offsets, std::span<const std::uint32_t> partner,
-              std::span<const Vec3> spring, NeighborList& list, std::span<const std::uint8_t> touching = {});
+              std::span<const Vec3> spring, NeighborList& list, std::span<const std::uint8_t> touching = {},
+              std::span<const Vec3> rolling = {});
 
 // Each row's touching pairs at its build, found again from the positions the
 // list was built at by the build's own test (255: that many or more).
@@ -151,6 +174,7 @@ struct SpringCarry {
   std::vector<std::uint32_t> offsets;  // N + 1 of the list they came from; empty when there is none
   std::vector<std::uint32_t> partner;  // the partner's array index in that list (above the row's)
   std::vector<Vec3> spring;            // m
+  std::vector<Vec3> rolling;           // N·m, the rolling springs (empty without a rolling history)
   std::size_t bytes() const;
 };
 

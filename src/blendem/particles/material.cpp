@@ -65,6 +65,7 @@ ContactLaw pair_of(const MaterialTable& t, const Material& ma, const Material& m
       std::isfinite(friction) ? friction : pair_value(over, &Interaction::friction, ma.friction, mb.friction);
   law.clamp_normal = t.clamp_normal;
   law.rolling = t.rolling;
+  law.rolling_damping = t.rolling == RollingModel::epsd ? t.rolling_damping : 0;
   law.rolling_friction = t.rolling == RollingModel::none
                              ? 0
                              : pair_value(over, &Interaction::rolling_friction, ma.rolling_friction,
@@ -106,13 +107,15 @@ ContactLaw wall_material_law(const MaterialTable& table, const Material& materia
 }
 
 ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal,
-                            ContactModel model, RollingModel rolling, CohesionModel cohesion) {
+                            ContactModel model, RollingModel rolling, CohesionModel cohesion,
+                            double rolling_damping) {
   // NaN: the bead material's own values with walls (a case of several materials).
   if (std::isnan(restitution)) restitution = material.wall_restitution;
   if (std::isnan(friction)) friction = material.wall_friction;
   ContactLaw law{material.stiffness, damping_factor_from_restitution(restitution), friction, clamp_normal, 0};
   law.restitution = restitution;
   law.rolling = rolling;
+  law.rolling_damping = rolling == RollingModel::epsd ? rolling_damping : 0;
   law.rolling_friction = rolling == RollingModel::none ? 0 : material.wall_rolling_friction;
   law.cohesion = cohesion;
   law.cohesion_energy_density = cohesion == CohesionModel::none ? 0 : material.wall_cohesion_energy_density;

@@ -59,6 +59,7 @@ struct MaterialTable {
   bool clamp_normal = true;
   ContactModel contact_model = ContactModel::linear;  // every pair's and every wall's
   RollingModel rolling = RollingModel::none;          // every pair's and every wall's
+  double rolling_damping = 0.3;  // η_r of EPSD, every pair's and every wall's (assumed)
   CohesionModel cohesion = CohesionModel::none;       // every pair's and every wall's
   std::vector<ContactLaw> pair_law;  // [type_a * count + type_b]
 
@@ -75,7 +76,7 @@ struct MaterialTable {
 // (NaN: the material's wall_restitution, wall_friction).
 ContactLaw wall_contact_law(const Material& material, double restitution, double friction, bool clamp_normal,
                             ContactModel model = ContactModel::linear, RollingModel rolling = RollingModel::none,
-                            CohesionModel cohesion = CohesionModel::none);
+                            CohesionModel cohesion = CohesionModel::none, double rolling_damping = 0);
 
 // The law between a bead of `material` and a wall of `wall` (another
 // material): the two materials' pair law as between beads, the bead's mass

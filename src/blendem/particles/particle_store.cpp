@@ -18,18 +18,24 @@ void ParticleStore::resize(std::size_t n) {
   wall_set.resize(n, kNoWallSet);
 }
 
-void ParticleStore::set_wall_slots(std::size_t i, const WallSlots& slots) {
+void ParticleStore::set_wall_slots(std::size_t i, const WallSlots& slots, const WallRolling& rolling) {
   if (wall_set[i] == kNoWallSet) {
     if (slots.empty()) return;
     wall_set[i] = static_cast<std::uint32_t>(wall_pool.size());
-    wall_pool.push_back(slots);
-    return;
+    grow_wall_pool(wall_pool.size() + 1);
   }
   wall_pool[wall_set[i]] = slots;
+  if (rolling_history) wall_rolling[wall_set[i]] = rolling;
+}
+
+void ParticleStore::grow_wall_pool(std::size_t sets) {
+  wall_pool.resize(sets);
+  if (rolling_history) wall_rolling.resize(sets);
 }
 
 void ParticleStore::compact_wall_sets() {
   wall_pool_spare.clear();
+  wall_rolling_spare.clear();
   for (std::size_t i = 0; i < wall_set.size(); ++i) {
     if (wall_set[i] == kNoWallSet) continue;
     if (wall_pool[wall_set[i]].empty()) {
@@ -37,9 +43,11 @@ void ParticleStore::compact_wall_sets() {
       continue;
     }
     wall_pool_spare.push_back(wall_pool[wall_set[i]]);
+    if (rolling_history) wall_rolling_spare.push_back(wall_rolling[wall_set[i]]);
     wall_set[i] = static_cast<std::uint32_t>(wall_pool_spare.size() - 1);
   }
   wall_pool.swap(wall_pool_spare);
+  wall_rolling.swap(wall_rolling_spare);
 }
 
 namespace {
@@ -94,7 +102,8 @@ std::size_t ParticleStore::bytes() const {
   return capacity_bytes(id) + capacity_bytes(type) + capacity_bytes(radius) + capacity_bytes(inv_mass) +
          capacity_bytes(inv_inertia) + capacity_bytes(position) + capacity_bytes(velocity) +
          capacity_bytes(angular_velocity) + capacity_bytes(force) + capacity_bytes(torque) + capacity_bytes(wall_set) +
-         capacity_bytes(wall_pool) + capacity_bytes(wall_pool_spare);
+         capacity_bytes(wall_pool) + capacity_bytes(wall_pool_spare) +
+         capacity_bytes(wall_rolling) + capacity_bytes(wall_rolling_spare);
 }
 
 }  // namespace blendem

@@ -33,13 +33,24 @@ struct ParticleStore {
   std::vector<std::uint32_t> wall_set;
   std::vector<WallSlots> wall_pool;
   std::vector<WallSlots> wall_pool_spare;  // compact_wall_sets' second buffer, kept for reuse
+  // With the EPSD rolling resistance (rolling_history): each set's rolling
+  // springs, wall_rolling[wall_set[i]] beside wall_pool[wall_set[i]].
+  bool rolling_history = false;
+  std::vector<WallRolling> wall_rolling;
+  std::vector<WallRolling> wall_rolling_spare;
 
   std::size_t size() const { return id.size(); }
   WallSlots wall_slots_of(std::size_t i) const {
     return wall_set[i] == kNoWallSet ? WallSlots{} : wall_pool[wall_set[i]];
   }
-  // Sets bead i's slots (giving it a set when any is taken).
-  void set_wall_slots(std::size_t i, const WallSlots& slots);
+  WallRolling wall_rolling_of(std::size_t i) const {
+    return wall_set[i] == kNoWallSet || !rolling_history ? WallRolling{} : wall_rolling[wall_set[i]];
+  }
+  // Sets bead i's slots (giving it a set when any is taken), and with a
+  // rolling history their rolling springs.
+  void set_wall_slots(std::size_t i, const WallSlots& slots, const WallRolling& rolling = {});
+  // Grows the pool (and the rolling springs beside it) to `sets` sets.
+  void grow_wall_pool(std::size_t sets);
   // Drops the sets whose slots are all free and packs the others in bead order.
   void compact_wall_sets();
   void resize(std::size_t n);

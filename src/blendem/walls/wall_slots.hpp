@@ -27,18 +27,27 @@ struct WallSlots {
   }
 };
 
-// Finds the spring of `shape` among a particle's wall slots, or claims a free
-// slot; returns nullptr when all are taken.
-BLENDEM_HD inline Vec3* wall_spring_for(WallSlots& slots, std::int16_t shape) {
+// With the EPSD rolling resistance, the rolling springs of one particle's
+// slots (N·m), slot for slot, kept apart (ParticleStore::wall_rolling) so
+// that the other laws' slots stay as small as they are.
+struct WallRolling {
+  Vec3 spring[kWallSlots];
+};
+
+// The slot of `shape` among a particle's wall slots, or a free slot claimed
+// for it (its springs zeroed, the rolling one too where `rolling` is given);
+// −1 when all are taken.
+BLENDEM_HD inline int wall_slot_for(WallSlots& slots, std::int16_t shape, WallRolling* rolling = nullptr) {
   int free_slot = -1;
   for (int s = 0; s < kWallSlots; ++s) {
-    if (slots.shape[s] == shape) return &slots.spring[s];
+    if (slots.shape[s] == shape) return s;
     if (slots.shape[s] == kNoShape && free_slot < 0) free_slot = s;
   }
-  if (free_slot < 0) return nullptr;
+  if (free_slot < 0) return -1;
   slots.shape[free_slot] = shape;
   slots.spring[free_slot] = Vec3{};
-  return &slots.spring[free_slot];
+  if (rolling) rolling->spring[free_slot] = Vec3{};
+  return free_slot;
 }
 
 // Frees the slot of `shape`, if the particle holds one.
