@@ -84,8 +84,10 @@ void expect_rebuild_keeps_springs(unsigned resort_every, bool rolling = false) {
   }
   // The cases the mirror must get right did occur.
   EXPECT_GT(live, 300u);
-  EXPECT_GT(positive_zeros, 0u);
-  if (!rolling) EXPECT_GT(negative_zeros, 0u);  // (the rolling springs are never reset to −0)
+  if (!rolling) {  // (the tangential springs: the rolling ones here have no zero components to get wrong)
+    EXPECT_GT(positive_zeros, 0u);
+    EXPECT_GT(negative_zeros, 0u);
+  }
 }
 
 // Within a step the list is rebuilt just before the forces, at the same
