@@ -11,9 +11,11 @@ struct NoLoad {
   double torque = 0, power = 0;
 };
 
-__global__ void law_kernel(const ContactLaw* law, const ContactGeometry* g, Vec3* spring, ContactForce* out) {
+// With the EPSD rolling spring beside the tangential one.
+__global__ void law_kernel(const ContactLaw* law, const ContactGeometry* g, Vec3* spring, Vec3* rolling,
+                           ContactForce* out) {
   const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
-  out[i] = evaluate_contact(*law, g[i], 1e-5, spring[i]);
+  out[i] = evaluate_contact(*law, g[i], 1e-5, spring[i], &rolling[i]);
 }
 
 __global__ void pair_kernel(ParticleView p, ListView list, const ContactLaw* laws, PairContact* out) {
