@@ -153,4 +153,25 @@ study = subprocess.run([exe, "study", os.path.join(work, "mixture_study.toml"), 
 check(study.returncode == 0, f"the mixture study runs: {study.stderr[-500:]}")
 check(os.path.exists(os.path.join(work, "study", "report", "study_components.png")),
       "the study's page draws every case's components")
-check.finish("mixture run: components in mixing.csv, typed snapshots, the report's section")
+# The mixture with Hertz–Mindlin and the EPSD rolling spring–dashpot: `check`
+# names the law, the run ends, and its checkpoint (format 4) holds the
+# rolling springs (history width 6).
+text = open(case).read().replace('name = "mixture"', 'name = "mixture_epsd"')
+text = text.replace('duration = "0.04 s"', 'duration = "0.01 s"')
+text = text.replace('[[material]]\nname = "glass"\n',
+                    '[contact]\ncontact_law = "hertz_mindlin"\nrolling_resistance = "epsd"\nrolling_damping = 0.2\n'
+                    '[[material]]\nname = "glass"\nyoungs_modulus = "5 MPa"\nrolling_friction = 0.1\n')
+text = text.replace('density = "7800 kg/m3"\n', 'density = "7800 kg/m3"\nyoungs_modulus = "5 MPa"\nrolling_friction = 0.2\n')
+with open(os.path.join(work, "epsd.toml"), "w") as f:
+    f.write(text)
+checked = subprocess.run([exe, "check", os.path.join(work, "epsd.toml")], capture_output=True, text=True)
+check(checked.returncode == 0 and "EPSD spring–dashpot" in checked.stdout and "η_r = 0.2" in checked.stdout
+      and "μ_r = 0.15" in checked.stdout, f"check names EPSD and the pair's mean μ_r: {checked.stderr.strip()}")
+epsd_out = os.path.join(work, "epsd_run")
+ran = subprocess.run([exe, "run", os.path.join(work, "epsd.toml"), "--out", epsd_out, "--force", "--quiet"],
+                     capture_output=True, text=True)
+check(ran.returncode == 0, f"the EPSD mixture runs: {ran.stderr.strip()[-300:]}")
+if ran.returncode == 0:
+    data = open(os.path.join(epsd_out, "checkpoint.bin"), "rb").read()
+    check(struct.unpack_from("<I", data, 8)[0] == 4, "its checkpoint is of format 4")
+check.finish("mixture run: components in mixing.csv, typed snapshots, the report's section, EPSD")
