@@ -15,15 +15,17 @@ digits, its gravity m·g taken off), as the largest difference over the
 largest force, the beads' kinetic energy, and the walls' vertical force on
 the beads (the bed's load on the box).
 
-blendem's tangential formulation is LAMMPS's, not LIGGGHTS 3.x's; with
---blendem a scratch build of tools/liggghts_tangential.patch (LIGGGHTS's three
-choices) agrees to round-off (BENCHMARKS.md).
+blendem's tangential formulation is by default LAMMPS's, not LIGGGHTS 3.x's;
+with --tangential liggghts the blendem runs take the case option
+`tangential = "liggghts"` (LIGGGHTS's three choices, docs/CONTACT_LAWS.md),
+which agrees to round-off (BENCHMARKS.md).
 
 LIGGGHTS is not one of blendem's dependencies: Debian 12 has it as a package
 (`apt-get install liggghts`, 3.8.0), which this tool does not install.
 
 usage: tools/peer_liggghts_hertz.py [--blendem build/blendem] [--beads 2000]
                                     [--pile 0.08] [--at 1,10,100,1000] [--keep DIR]
+                                    [--friction MU] [--tangential lammps|liggghts]
 """
 import argparse
 import math
@@ -46,6 +48,7 @@ duration = {duration!r}
 [material]
 density = {rho}
 contact_law = "hertz_mindlin"
+tangential = "{tangential}"
 youngs_modulus = {E}
 poisson_ratio = {NU}
 restitution = {e}
@@ -179,6 +182,8 @@ def main():
     ap.add_argument("--at", default="1,10,100,1000", help="steps at which to compare")
     ap.add_argument("--keep", help="keep the work folder here")
     ap.add_argument("--friction", type=float, default=MU, help=f"μ of every contact (default {MU})")
+    ap.add_argument("--tangential", choices=["lammps", "liggghts"], default="lammps",
+                    help="blendem's tangential formulation in the compared runs (the pile is always lammps)")
     args = ap.parse_args()
     args.blendem = os.path.abspath(args.blendem)  # the runs start in the work folder
     if shutil.which("liggghts") is None:
@@ -186,10 +191,12 @@ def main():
     steps = sorted(int(s) for s in args.at.split(","))
     work = args.keep or tempfile.mkdtemp(prefix="peer_hertz_")
     os.makedirs(work, exist_ok=True)
-    values = dict(rho=RHO, E=E, NU=NU, e=E_REST, mu=args.friction, n=args.beads, bx=BOX[0], by=BOX[1], bz=BOX[2])
+    values = dict(rho=RHO, E=E, NU=NU, e=E_REST, mu=args.friction, n=args.beads, bx=BOX[0], by=BOX[1], bz=BOX[2],
+                  tangential="lammps")
     # The pile.
     with open(os.path.join(work, "pile.toml"), "w") as f:
         f.write(CASE.format(name="pile", duration=f"{args.pile} s", snapshot=f"{args.pile} s", **values))
+    values["tangential"] = args.tangential
     subprocess.run([args.blendem, "run", "pile.toml", "--out", "pile", "--force", "--quiet", "--threads", "1"],
                    cwd=work, check=True,
                    stdout=subprocess.DEVNULL)

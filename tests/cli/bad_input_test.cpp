@@ -114,6 +114,11 @@ TEST_F(BadCase, RollingResistanceKeys) {
                  "material.rolling_damping");
   expect_located(check(edited(none, "rolling_damping = 0.2")), "material.rolling_damping");
 }
+TEST_F(BadCase, TangentialFormulation) {
+  const std::string lammps = "tangential = \"lammps\"";  // the reference case's default, written out
+  EXPECT_EQ(check(edited(lammps, "tangential = \"liggghts\"")).code, 0);  // what check prints: mixture_run.py
+  expect_located(check(edited(lammps, "tangential = \"hooke\"")), "material.tangential");
+}
 TEST_F(BadCase, CohesionKeys) {
   const std::string none = "cohesion = \"none\"";
   const auto with = [&](const std::string& lines) {

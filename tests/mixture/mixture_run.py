@@ -167,6 +167,11 @@ with open(os.path.join(work, "epsd.toml"), "w") as f:
 checked = subprocess.run([exe, "check", os.path.join(work, "epsd.toml")], capture_output=True, text=True)
 check(checked.returncode == 0 and "EPSD spring–dashpot" in checked.stdout and "η_r = 0.2" in checked.stdout
       and "μ_r = 0.15" in checked.stdout, f"check names EPSD and the pair's mean μ_r: {checked.stderr.strip()}")
+with open(os.path.join(work, "epsd_liggghts.toml"), "w") as f:
+    f.write(text.replace('rolling_damping = 0.2\n', 'rolling_damping = 0.2\ntangential = "liggghts"\n'))
+checked = subprocess.run([exe, "check", os.path.join(work, "epsd_liggghts.toml")], capture_output=True, text=True)
+check(checked.returncode == 0 and "tangential         LIGGGHTS 3.x's: lever R − δ/2" in checked.stdout,
+      f"check names LIGGGHTS's tangential choices: {checked.stderr.strip()}")
 epsd_out = os.path.join(work, "epsd_run")
 ran = subprocess.run([exe, "run", os.path.join(work, "epsd.toml"), "--out", epsd_out, "--force", "--quiet"],
                      capture_output=True, text=True)

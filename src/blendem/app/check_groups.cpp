@@ -71,6 +71,8 @@ void print_bead_groups(const Case& c) {
               hertz ? "Hertz–Mindlin" : "linear spring–dashpot",
               hertz ? "docs/CONTACT_LAWS.md" : "SPEC §2",
               t.clamp_normal ? "clamped at 0" : "not clamped (e is met exactly)");
+  if (t.liggghts_tangential)
+    std::printf("tangential         LIGGGHTS 3.x's: lever R − δ/2, the spring projected, the cap on the spring alone\n");
   if (t.rolling == RollingModel::constant)
     std::printf("rolling resistance constant torque μ_r·R*·F_n (docs/CONTACT_LAWS.md)\n");
   if (t.rolling == RollingModel::epsd)

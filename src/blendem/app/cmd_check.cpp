@@ -148,6 +148,8 @@ void print_one_material(const Case& c) {
     print_hertz_contacts(c);
   else
     print_linear_contacts(c);
+  if (model.materials.liggghts_tangential)
+    std::printf("tangential         LIGGGHTS 3.x's: lever R − δ/2, the spring projected, the cap on the spring alone\n");
   if (model.materials.rolling == RollingModel::constant)
     std::printf("rolling resistance constant torque μ_r·R*·F_n, μ_r = %.3g with beads, %.3g with walls\n",
                 m.rolling_friction, m.wall_rolling_friction);

@@ -45,7 +45,17 @@ struct ContactLaw {
   CohesionModel cohesion = CohesionModel::none;
   double cohesion_energy_density = 0;  // J/m³, k_c: the attraction is k_c·A
   double restitution = 0;  // e as given, for reports (the kernels use damping_factor)
+  // LIGGGHTS 3.x's tangential choices instead of LAMMPS's (docs/CONTACT_LAWS.md):
+  // the lever and the contact point at R − δ/2, the spring projected without
+  // keeping its length, the Coulomb cap on the spring alone with no dashpot while sliding.
+  bool liggghts_tangential = false;
 };
+
+// The lever arm from a bead's centre to the contact point: R, or with
+// LIGGGHTS's choices R − δ/2.
+BLENDEM_HD BLENDEM_FORCE_INLINE inline double contact_lever(double radius, double overlap, bool liggghts) {
+  return liggghts ? radius - 0.5 * overlap : radius;
+}
 
 // η = β·√(m_eff·k), N·s/m (linear).
 BLENDEM_HD inline double damping_coefficient(const ContactLaw& law, double effective_mass) {
@@ -83,7 +93,8 @@ BLENDEM_HD BLENDEM_FORCE_INLINE inline ContactCoefficients hertz_mindlin_coeffic
 // The normal force is floored at `fn_floor` (0 with the clamp, −∞ without).
 // With `add_cohesion`, `cohesion` (N, ≤ 0) is added to the normal force after
 // the floor, and so also lowers the Coulomb limit, as LIGGGHTS adds it (a
-// flag, not +0: F_n = −0 must stay −0 without cohesion, bit for bit).
+// flag, not +0: F_n = −0 must stay −0 without cohesion, bit for bit). With
+// `liggghts`, LIGGGHTS 3.x's projection and cap (ContactLaw::liggghts_tangential).
 // Its body is contact_force_body.inc, which the SIMD pair loop includes.
 struct ContactForceParts {
   double fn, ftx, fty, ftz;  // N
@@ -95,7 +106,7 @@ BLENDEM_HD BLENDEM_FORCE_INLINE inline ContactForceParts contact_force(ContactCo
                                                                        double ny, double nz, double gx, double gy,
                                                                        double gz, double dt, double t0x, double t0y,
                                                                        double t0z, bool add_cohesion = false,
-                                                                       double cohesion = 0) {
+                                                                       double cohesion = 0, bool liggghts = false) {
 #include "blendem/contact/contact_force_body.inc"
   return {fn, ftx, fty, ftz, sx, sy, sz};
 }
@@ -208,7 +219,7 @@ BLENDEM_HD inline ContactForce evaluate_contact(const ContactLaw& law, const Con
   const bool cohesive = law.cohesion != CohesionModel::none;
   const ContactForceParts f =
       contact_force(c, law.friction, floor, g.overlap, n.x, n.y, n.z, v.x, v.y, v.z, dt, s.x, s.y, s.z, cohesive,
-                    cohesive ? -law.cohesion_energy_density * g.cohesion_area : 0.0);
+                    cohesive ? -law.cohesion_energy_density * g.cohesion_area : 0.0, law.liggghts_tangential);
   s = {f.sx, f.sy, f.sz};
   const Vec3 ft{f.ftx, f.fty, f.ftz};
   const double fn = f.fn;

@@ -61,12 +61,14 @@ BLENDEM_HD inline PairContact pair_contact_of(std::uint32_t i, std::uint32_t j, 
   }
   const double dist = std::sqrt(dist2);
   const Vec3 n = (1.0 / dist) * d;
+  const ContactLaw& law = pair_law[p.type[i] * type_count + p.type[j]];
   ContactGeometry g;
   g.normal = n;
   g.overlap = reach - dist;
-  g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -Ri * n)) -
-                        (p.velocity[j] + cross(p.angular_velocity[j], Rj * n));
-  const ContactLaw& law = pair_law[p.type[i] * type_count + p.type[j]];
+  const double li = contact_lever(Ri, g.overlap, law.liggghts_tangential);
+  const double lj = contact_lever(Rj, g.overlap, law.liggghts_tangential);
+  g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -li * n)) -
+                        (p.velocity[j] + cross(p.angular_velocity[j], lj * n));
   const bool hertz = law.model == ContactModel::hertz_mindlin, rolling = law.rolling != RollingModel::none;
   if (hertz || rolling) g.effective_radius = Ri * Rj / reach;
   if (rolling) g.relative_spin = p.angular_velocity[i] - p.angular_velocity[j];
@@ -87,8 +89,8 @@ BLENDEM_HD inline PairContact pair_contact_of(std::uint32_t i, std::uint32_t j, 
   if (epsd) set_spring(list.springs, e, rolling_spring, width, 3);
   out.touching = true;
   out.force = f.force;
-  out.torque = cross(-Ri * n, f.tangential);
-  out.partner_torque = -cross(Rj * n, f.tangential);
+  out.torque = cross(-li * n, f.tangential);
+  out.partner_torque = -cross(lj * n, f.tangential);
   if (rolling) out.torque += f.rolling_torque, out.partner_torque -= f.rolling_torque;
   out.overlap_fraction = g.overlap / (2.0 * (Ri < Rj ? Ri : Rj));
   return out;
@@ -130,7 +132,8 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
     ContactGeometry g;
     g.normal = n;
     g.overlap = R - d;
-    g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -R * n)) - wall_velocity;
+    const double lever = contact_lever(R, g.overlap, law.liggghts_tangential);
+    g.relative_velocity = (p.velocity[i] + cross(p.angular_velocity[i], -lever * n)) - wall_velocity;
     if (law.model == ContactModel::hertz_mindlin)  // the law's own γ, from m* (no η)
       g.effective_mass = 1.0 / p.inv_mass[i];
     else
@@ -148,7 +151,7 @@ BLENDEM_HD inline void wall_forces_of(std::uint32_t i, const ParticleView& p, co
     Vec3* rolling_spring = rolling ? (k >= 0 ? &rolling->spring[k] : &rolling_scratch) : nullptr;
     const ContactForce f = evaluate_contact(law, g, dt, spring, rolling_spring);
     out.force += f.force;
-    out.torque += cross(-R * n, f.tangential);
+    out.torque += cross(-lever * n, f.tangential);
     if (law.rolling != RollingModel::none) out.torque += f.rolling_torque;
     ++out.contacts;
     const double fraction = g.overlap / (2.0 * R);

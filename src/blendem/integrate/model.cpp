@@ -12,13 +12,15 @@ void Model::build_contact_laws() {
   materials.build_pair_laws();
   wall_law.clear();
   for (const Body& body : bodies)
-    for (const Material& m : materials.materials)
+    for (const Material& m : materials.materials) {
       wall_law.push_back(body.material >= 0
                              ? wall_material_law(materials, m, materials.wall_materials.at(body.material),
                                                  body.restitution, body.friction)
                              : wall_contact_law(m, body.restitution, body.friction, materials.clamp_normal,
                                                 materials.contact_model, materials.rolling, materials.cohesion,
                                                 materials.rolling_damping));
+      wall_law.back().liggghts_tangential = materials.liggghts_tangential;
+    }
 }
 
 double body_distance_at_rest(const Model& model, unsigned body, Vec3 r_world) {

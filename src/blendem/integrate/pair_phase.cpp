@@ -152,7 +152,8 @@ void pair_forces(const Model& model, State& state) {
   in.rolling = model.materials.rolling;
   in.cohesion = model.materials.cohesion == CohesionModel::sjkr;
   in.dt = model.time_step;
-  const bool vectorised = load_slice_laws(in) && pair_slice_vectorised();
+  // LIGGGHTS's tangential choices are the scalar kernel's alone (a comparison's option).
+  const bool vectorised = load_slice_laws(in) && pair_slice_vectorised() && !model.materials.liggghts_tangential;
   const NeighborList& list = state.neighbors;
   const std::size_t slices = list.slice_count();
   const std::size_t runs = list.run_start.empty() ? 0 : list.run_start.size() - 1;

@@ -196,6 +196,7 @@ __attribute__((always_inline)) inline void evaluate_rows(const PairSliceIn& in, 
       const double friction = law_mu[law];
       const double t0x = spring[l], t0y = spring[L + l], t0z = spring[2 * L + l];
       constexpr bool add_cohesion = kCohesion;
+      constexpr bool liggghts = false;  // LIGGGHTS's choices take the scalar kernel (pair_phase.cpp)
 #include "blendem/contact/contact_force_body.inc"
 
       // The rolling couple on the row (the partner takes −).

@@ -13,8 +13,9 @@ namespace {
 
 constexpr Range kRestitution{0, 1, true, false};  // e in (0, 1]
 constexpr Range kPoisson{-1, 0.5, true, true};    // ν in (−1, 0.5)
-const std::vector<std::string> kSwitchKeys{"contact_law",        "rolling_resistance", "rolling_damping",
-                                           "cohesion",           "normal_force_clamp", "damping_mass"};
+const std::vector<std::string> kSwitchKeys{"contact_law",        "tangential",         "rolling_resistance",
+                                           "rolling_damping",    "cohesion",           "normal_force_clamp",
+                                           "damping_mass"};
 const std::string kRollingLaws = "rolling_resistance = \"constant\" or \"epsd\"";
 
 // A key of one contact law given with another: refused, naming both.
@@ -24,8 +25,8 @@ void refuse_other_law(CaseTable& t, const std::vector<std::string>& keys, const 
     if (t.has(key)) t.fail(key, "is a key of contact_law = \"" + belongs + "\", not of \"" + law + "\"");
 }
 
-// The laws every pair shares: contact_law, rolling_resistance (with EPSD's
-// rolling_damping), cohesion, normal_force_clamp and damping_mass.
+// The laws every pair shares: contact_law, tangential, rolling_resistance
+// (with EPSD's rolling_damping), cohesion, normal_force_clamp and damping_mass.
 void read_switches(CaseTable& t, MaterialTable& table) {
   const std::string law = t.choice("contact_law", "linear", {"linear", "hertz_mindlin"});
   const bool hertz = law == "hertz_mindlin";
@@ -36,6 +37,8 @@ void read_switches(CaseTable& t, MaterialTable& table) {
     table.damping_mass = t.choice("damping_mass", "effective", {"effective", "particle"}) == "particle"
                              ? DampingMass::particle
                              : DampingMass::effective;
+  // The tangential spring as LAMMPS's gran/hertz/history writes it, or with LIGGGHTS 3.x's three choices.
+  table.liggghts_tangential = t.choice("tangential", "lammps", {"lammps", "liggghts"}) == "liggghts";
   const std::string rolling = t.choice("rolling_resistance", "none", {"none", "constant", "epsd"});
   table.rolling = rolling == "epsd"       ? RollingModel::epsd
                   : rolling == "constant" ? RollingModel::constant

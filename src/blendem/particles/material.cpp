@@ -64,6 +64,7 @@ ContactLaw pair_of(const MaterialTable& t, const Material& ma, const Material& m
   law.friction =
       std::isfinite(friction) ? friction : pair_value(over, &Interaction::friction, ma.friction, mb.friction);
   law.clamp_normal = t.clamp_normal;
+  law.liggghts_tangential = t.liggghts_tangential;
   law.rolling = t.rolling;
   law.rolling_damping = t.rolling == RollingModel::epsd ? t.rolling_damping : 0;
   law.rolling_friction = t.rolling == RollingModel::none

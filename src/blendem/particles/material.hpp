@@ -60,6 +60,7 @@ struct MaterialTable {
   ContactModel contact_model = ContactModel::linear;  // every pair's and every wall's
   RollingModel rolling = RollingModel::none;          // every pair's and every wall's
   double rolling_damping = 0.3;  // η_r of EPSD, every pair's and every wall's (assumed)
+  bool liggghts_tangential = false;  // LIGGGHTS 3.x's tangential choices, every pair's and every wall's
   CohesionModel cohesion = CohesionModel::none;       // every pair's and every wall's
   std::vector<ContactLaw> pair_law;  // [type_a * count + type_b]
 
