@@ -3,12 +3,29 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <string>
 
 #include "blendem/app/commands.hpp"
 #include "blendem/core/version.hpp"
 #include "blendem/geometry/ribbon_mixer.hpp"
 #include "blendem/core/input_error.hpp"
+
+namespace {
+
+// The ranks this process was launched as one of (mpirun -np N, or srun with
+// an MPI plugin), from the launchers' own variables; 1 when none is set.
+int launched_ranks(std::string& variable) {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* value = std::getenv(name)) {
+      variable = std::string(name) + "=" + value;
+      return std::atoi(value);
+    }
+  return 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace blendem;
@@ -185,6 +202,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // One line, like every other input error.
     std::fprintf(stderr, "blendem: error: %s (see blendem --help)\n", e.what());
+    return kExitBadInput;
+  }
+  // This build runs one process: launched as several ranks, each would run
+  // the whole case into the same folder. Refused before anything is written.
+  std::string variable;
+  if (const int ranks = launched_ranks(variable); (*run_cmd || *bench_cmd || *study_cmd) && ranks > 1) {
+    std::fprintf(stderr,
+                 "blendem: error: launched as %d MPI ranks (%s), but this blendem runs one process: one case across "
+                 "ranks is not built yet (issue 29); run it without mpirun, its threads on the cores (--threads)\n",
+                 ranks, variable.c_str());
     return kExitBadInput;
   }
   // The commands report their own failures; this is the last resort, so that
