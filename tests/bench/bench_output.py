@@ -37,6 +37,16 @@ if not failures:
     for name in ("particles", "neighbor_list", "spring_carry"):
         if not parts.get(name, 0) > 0:
             failures.append(f"part '{name}' is {parts.get(name)}")
+    # The planned decomposition (RCB on counts): balanced, and the ghosts a
+    # rank sees grow as its share shrinks.
+    ranks = figures.get("planned_ranks", {})
+    if set(ranks) != {"2", "8", "64", "512"}:
+        failures.append(f"planned ranks {sorted(ranks)}")
+    elif not all(ranks[k]["imbalance"] < 1.05 for k in ranks) or \
+            not ranks["2"]["ghosts_mean"] / 1000 < ranks["64"]["ghosts_mean"] / (2000 / 64):
+        failures.append(f"planned ranks: {ranks}")
+    if "planned ranks" not in run.stdout:
+        failures.append("stdout lacks 'planned ranks'")
     # Particle arrays alone: id, type, radius, 1/m, 1/I, five Vec3 and the wall-set index.
     if not 4 + 2 + 3 * 8 + 5 * 24 + 4 <= parts["particles"] < 400:
         failures.append(f"particle arrays {parts['particles']} bytes a bead")

@@ -11,6 +11,7 @@
 
 #include "blendem/analysis/mixing_analysis.hpp"
 #include "blendem/app/commands.hpp"
+#include "blendem/domain/bisection.hpp"
 #include "blendem/core/core_share.hpp"
 #include "blendem/core/reduce.hpp"
 #include "blendem/core/version.hpp"
@@ -79,6 +80,49 @@ void use_hertz_mindlin(Model& model, RollingModel rolling) {
            (rolling == RollingModel::constant ? " and the constant rolling torque (μ_r = 0.1)"
             : rolling == RollingModel::epsd   ? " and the EPSD rolling spring–dashpot (μ_r = 0.1, η_r = 0.3)"
                                               : ""));
+}
+
+// What a decomposition of this bed into ranks would hold (domain/bisection.hpp),
+// before any MPI: each rank's beads and its ghosts within the list's reach
+// (2·R_max + skin) of its box. A step would send a ghost's position, velocity
+// and spin out (72 bytes) and take its force and torque back (48 bytes).
+constexpr double kGhostBytesPerStep = 72 + 48;
+
+nlohmann::json planned_ranks(const Model& model, const State& state) {
+  const ParticleStore& p = state.particles;
+  double largest = 0;
+  for (double r : p.radius) largest = std::max(largest, r);
+  const double halo = 2 * largest + model.neighbor.skin;
+  const Box domain{model.domain_min, model.domain_max};
+  nlohmann::json out;
+  std::printf("  planned ranks         (RCB on counts, ghosts within %.3g mm; bytes a step: 120 a ghost)\n", halo * 1e3);
+  for (unsigned ranks : {2u, 8u, 64u, 512u}) {
+    if (ranks > p.size()) break;
+    const Decomposition d = bisect(p.position, domain, ranks);
+    std::vector<std::uint32_t> owner(p.size());
+    std::vector<std::size_t> counts(ranks, 0);
+    for (std::size_t i = 0; i < p.size(); ++i) ++counts[owner[i] = owner_of(d, p.position[i])];
+    const std::vector<std::vector<std::uint32_t>> ghosts = ghosts_of(d, p.position, owner, halo);
+    std::size_t total = 0, most = 0, partners = 0;  // partners: the most ranks one rank takes ghosts from
+    for (const auto& g : ghosts) {
+      total += g.size(), most = std::max(most, g.size());
+      std::vector<std::uint32_t> from;
+      for (std::uint32_t i : g) from.push_back(owner[i]);
+      std::sort(from.begin(), from.end());
+      partners = std::max<std::size_t>(partners, std::unique(from.begin(), from.end()) - from.begin());
+    }
+    const double mean = static_cast<double>(total) / ranks;
+    std::printf("    %3u ranks: beads %.0f a rank (imbalance %.3f), ghosts %.0f a rank (most %zu, %.2f of its beads) "
+                "from %zu ranks at most, %.3g MB a step from the busiest\n",
+                ranks, static_cast<double>(p.size()) / ranks, imbalance(counts), mean, most,
+                mean / (static_cast<double>(p.size()) / ranks), partners, most * kGhostBytesPerStep / 1e6);
+    out[std::to_string(ranks)] = {{"imbalance", imbalance(counts)},
+                                  {"ghosts_mean", mean},
+                                  {"ghosts_most", most},
+                                  {"partner_ranks_most", partners},
+                                  {"halo_bytes_per_step_most", most * kGhostBytesPerStep}};
+  }
+  return out;
 }
 
 }  // namespace
@@ -221,6 +265,7 @@ int bench_command(const BenchOptions& options) {
     std::printf(" %u: %.2f%s", workers, speedup, workers == kPlannedWorkers[6] ? "" : ",");
   }
   std::printf(" (threads: ×, the plan's schedule alone)\n");
+  const nlohmann::json ranks = planned_ranks(model, state);
   nlohmann::json out = {{"version", kVersion},
                         {"particles", state.particles.size()},
                         {"steps", options.steps},
@@ -232,6 +277,7 @@ int bench_command(const BenchOptions& options) {
                         {"bytes_per_particle_with_walls", (bytes + wall_bytes) / n},
                         {"contacts_per_particle", coordination}};
   out["planned_pair_speedup"] = planned;
+  out["planned_ranks"] = ranks;
   out["bytes_per_particle_by_part"] = {
       {"particles", part_particles}, {"neighbor_list", part_list}, {"spring_carry", part_carry}, {"rest", part_rest}};
   std::printf("  phases (s per step, share):\n");
