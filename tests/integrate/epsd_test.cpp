@@ -119,5 +119,40 @@ TEST(EpsdRolling, ThePairsSpringWindsAtKrAndIsEqualAndOpposite) {
   EXPECT_LT(std::fabs(expected), 0.1 * r_eff * mat.stiffness * overlap);  // below the cap
 }
 
+// A state stepped under a law without the rolling spring, then initialized
+// under EPSD (or back), starts its contacts' histories afresh at the new
+// width; resuming it as a checkpoint of the other law is refused.
+TEST(EpsdRolling, AStateOfAnotherLawStartsItsHistoriesAfreshAndIsNotResumed) {
+  Material mat = test::table1_material();
+  mat.rolling_friction = mat.wall_rolling_friction = 0.1;
+  Model plain = test::model_with(mat, {-0.01, -0.01, -0.01}, {0.01, 0.01, 0.01});
+  plain.gravity = {0, 0, 0};
+  Model epsd = plain;
+  epsd.materials.rolling = RollingModel::epsd;
+  epsd.build_contact_laws();
+  const double R = 0.5 * mat.diameter, overlap = 2e-5;
+  State state;
+  add_particle(state.particles, plain.materials, 0, {-R + 0.5 * overlap, 0, 0}, {0, 0.01, 0}, {0, 0, 5});
+  add_particle(state.particles, plain.materials, 0, {R - 0.5 * overlap, 0, 0}, {});
+  initialize(plain, state);
+  advance(plain, state, 2);  // the pair still touching (it parts after about 7 steps)
+  ASSERT_EQ(state.neighbors.history_width, kTangentialHistory);
+  State resumed = state;
+  EXPECT_THROW(resume(epsd, resumed), std::invalid_argument);
+  initialize(epsd, state);
+  EXPECT_EQ(state.neighbors.history_width, kRollingHistory);
+  EXPECT_TRUE(state.particles.rolling_history);
+  advance(epsd, state, 2);
+  double wound = 0;  // the one pair's rolling spring, in whichever row lists it
+  const NeighborList& list = state.neighbors;
+  for (std::size_t row = 0; row < list.row_count(); ++row)
+    for (std::uint32_t k = 0; k < list.row_length[row]; ++k) wound += norm(list.rolling_spring(list.slot(row, k)));
+  EXPECT_GT(wound, 0.0);
+  initialize(plain, state);  // and back: no rolling springs kept
+  EXPECT_EQ(state.neighbors.history_width, kTangentialHistory);
+  EXPECT_FALSE(state.particles.rolling_history);
+  EXPECT_TRUE(state.particles.wall_rolling.empty());
+}
+
 }  // namespace
 }  // namespace blendem

@@ -139,7 +139,7 @@ check(checked.returncode == 0 and "bead groups        2" in checked.stdout,
       f"the README's mixture example checks: {checked.stderr.strip()}")
 # The shipped mixture cases are valid.
 cases = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "cases")
-for name in ("segregation/size.toml", "segregation/density.toml", "drum/drum.toml"):
+for name in ("segregation/size.toml", "segregation/density.toml", "drum/drum.toml", "drum/drum_epsd.toml"):
     checked = subprocess.run([exe, "check", os.path.join(cases, name)], capture_output=True, text=True)
     check(checked.returncode == 0 and "bead groups        2" in checked.stdout,
           f"cases/{name} checks: {checked.stderr.strip()[-300:]}")

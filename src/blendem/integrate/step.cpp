@@ -99,7 +99,10 @@ void rebuild_neighbors(const Model& model, State& state) { keep_neighbors(model,
 namespace {
 // What initialize and resume share: checks of the model against the state,
 // and the workspace sized and derived from them.
-void prepare(const Model& model, State& state) {
+// `resuming`: the state's histories must be kept as they are (a checkpoint's);
+// otherwise a list of another history width (a state run under another law)
+// starts afresh, its springs dropped, as a change of law drops them.
+void prepare(const Model& model, State& state, bool resuming) {
   const std::size_t n = state.particles.size();
   StepWorkspace& w = state.work;
   if (model.materials.count() == 0) throw std::invalid_argument("no material");
@@ -124,11 +127,15 @@ void prepare(const Model& model, State& state) {
   const bool epsd = model.materials.rolling == RollingModel::epsd;
   const unsigned width = epsd ? kRollingHistory : kTangentialHistory;
   NeighborList& list = state.neighbors;
-  if (list.slice_start.empty())
-    list.history_width = width;
-  else if (list.history_width != width)
-    throw std::invalid_argument(epsd ? "the contacts hold no rolling springs, and the case's EPSD rolling resistance needs them"
-                                     : "the contacts hold rolling springs, and the case has no EPSD rolling resistance");
+  if (list.history_width != width && !list.slice_start.empty()) {
+    if (resuming)
+      throw std::invalid_argument(epsd ? "the contacts hold no rolling springs, and the case's EPSD rolling "
+                                         "resistance needs them"
+                                       : "the contacts hold rolling springs, and the case has no EPSD rolling "
+                                         "resistance");
+    list = NeighborList{};
+  }
+  list.history_width = width;
   state.particles.rolling_history = epsd;
   state.particles.wall_rolling.resize(epsd ? state.particles.wall_pool.size() : 0);
   w.deepest_since_look = w.deepest_of_run = OverlapRecord{};
@@ -140,7 +147,7 @@ void prepare(const Model& model, State& state) {
 }  // namespace
 
 void initialize(const Model& model, State& state) {
-  prepare(model, state);
+  prepare(model, state, false);
   rebuild_neighbors(model, state);
   compute_forces(model, state);
   scan_velocities(state);
@@ -149,7 +156,7 @@ void initialize(const Model& model, State& state) {
 }
 
 void resume(const Model& model, State& state) {
-  prepare(model, state);
+  prepare(model, state, true);
   if (model.neighbor.wall_cull) measure_cull_budget(model, state);
   if (state.loads.size() != model.bodies.size())
     throw std::invalid_argument("the checkpoint has " + std::to_string(state.loads.size()) + " bodies, the case " +
