@@ -23,6 +23,18 @@ list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/c
 find_package(OpenVDB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# MPI (Open MPI from Debian, in packages.txt): with it the same executable can
+# run one case across ranks (parallel/mpi_ranks.hpp); without it everything
+# else works as before. AUTO: with MPI when it is found.
+set(BLENDEM_MPI AUTO CACHE STRING "Build with MPI: ON, OFF or AUTO (when found)")
+if(NOT BLENDEM_MPI STREQUAL "OFF")
+  if(BLENDEM_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  else()
+    find_package(MPI COMPONENTS CXX)
+  endif()
+endif()
+set(BLENDEM_WITH_MPI ${MPI_CXX_FOUND})
 
 add_compile_options(-Wall -Wextra -Wno-unknown-pragmas)
 # sqrt without errno lets the compiler inline it; nothing in blendem reads errno
@@ -39,6 +51,9 @@ endif()
 
 file(GLOB_RECURSE BLENDEM_LIB_SOURCES CONFIGURE_DEPENDS src/blendem/*.cpp)
 list(FILTER BLENDEM_LIB_SOURCES EXCLUDE REGEX ".*/app/.*")
+if(NOT BLENDEM_WITH_MPI)
+  list(FILTER BLENDEM_LIB_SOURCES EXCLUDE REGEX ".*/mpi_[^/]*\\.cpp$")
+endif()
 add_library(blendem_lib STATIC ${BLENDEM_LIB_SOURCES})
 # The slice kernel's lane loop is vectorised only if GCC may evaluate the
 # divisions and square roots of a not-taken select (no FP traps are enabled
@@ -55,6 +70,10 @@ endif()
 target_include_directories(blendem_lib PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(blendem_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus spdlog::spdlog
                                          nlohmann_json::nlohmann_json OpenVDB::openvdb PkgConfig::CAIRO)
+if(BLENDEM_WITH_MPI)
+  target_link_libraries(blendem_lib PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(blendem_lib PUBLIC BLENDEM_WITH_MPI)
+endif()
 configure_file(src/blendem/core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/blendem/core/version.hpp)
 
 file(GLOB BLENDEM_APP_SOURCES CONFIGURE_DEPENDS src/blendem/app/*.cpp)

@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB_RECURSE BLENDEM_TEST_SOURCES CONFIGURE_DEPENDS *.cpp)
 list(FILTER BLENDEM_TEST_SOURCES EXCLUDE REGEX ".*/cli/.*")
+list(FILTER BLENDEM_TEST_SOURCES EXCLUDE REGEX ".*/mpi/.*")
 add_executable(blendem_tests ${BLENDEM_TEST_SOURCES})
 target_include_directories(blendem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(blendem_tests PRIVATE BLENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -31,6 +32,21 @@ target_compile_definitions(blendem_cli_tests PRIVATE BLENDEM_EXE="$<TARGET_FILE:
                                                      BLENDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(blendem_cli_tests blendem)
 gtest_discover_tests(blendem_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ${BLENDEM_GTEST_ENVIRONMENT})
+
+# One case across MPI ranks, under mpiexec on 1 to 4 ranks (oversubscribed:
+# the machine may have fewer cores; root allowed, as CI runs as root).
+if(BLENDEM_WITH_MPI)
+  add_executable(blendem_mpi_tests mpi/mpi_split_test.cpp)
+  target_include_directories(blendem_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(blendem_mpi_tests PRIVATE blendem_lib GTest::gtest)
+  foreach(ranks 1 2 3 4)
+    add_test(NAME mpi_split_${ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe
+                     $<TARGET_FILE:blendem_mpi_tests>)
+    set_tests_properties(mpi_split_${ranks} PROPERTIES ENVIRONMENT
+                         "${BLENDEM_TEST_ENVIRONMENT};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
+endif()
 
 # VTK's own reader checks the .vtp/.pvd output (Debian's python3-vtk9).
 add_test(NAME vtk_read_back

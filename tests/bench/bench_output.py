@@ -63,7 +63,9 @@ if bi.returncode != 0 or "particle-steps/s" not in bi.stdout:
     failures.append(f"--bidisperse: exit {bi.returncode}, {bi.stderr.strip()}")
 if not any(n.startswith("bed_1to2_2000") for n in os.listdir(os.path.join(work, "cache"))):
     failures.append("--bidisperse: no settled bed cached")
-mixer_bi = subprocess.run([exe, "bench", "--case", "mixer", "--bidisperse"], capture_output=True, text=True)
+# Refused at once, before the mixer is built (a fresh cache would fill it for minutes).
+mixer_bi = subprocess.run([exe, "bench", "--case", "mixer", "--bidisperse", "--cache", os.path.join(work, "no-mixer")],
+                          capture_output=True, text=True, timeout=60)
 if mixer_bi.returncode != 2 or "bidisperse" not in mixer_bi.stderr:
     failures.append(f"--case mixer --bidisperse: exit {mixer_bi.returncode}, {mixer_bi.stderr.strip()}")
 wrong = subprocess.run([exe, "bench", "--law", "jkr"], capture_output=True, text=True)

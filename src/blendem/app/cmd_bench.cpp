@@ -137,6 +137,11 @@ int bench_command(const BenchOptions& options) {
   }
   const std::string cache = options.cache_dir.empty() ? default_cache_dir() : options.cache_dir;
   const bool mixer = options.bench_case == "mixer";
+  // Refused before the bed is built (the mixer's fill takes minutes on a fresh cache).
+  if (options.bidisperse && (mixer || !options.from_run.empty())) {
+    std::fprintf(stderr, "blendem: error: bench: --bidisperse is a bed of the built-in box, not of the mixer or a run\n");
+    return kExitBadInput;
+  }
   const std::size_t particles = options.particles ? options.particles : mixer ? 400'000 : 100'000;
   ReferenceBed bed;
   try {
@@ -155,10 +160,6 @@ int bench_command(const BenchOptions& options) {
   }
   Model& model = bed.model;
   State& state = bed.state;
-  if (options.bidisperse && (mixer || !options.from_run.empty())) {
-    std::fprintf(stderr, "blendem: error: bench: --bidisperse is a bed of the built-in box, not of the mixer or a run\n");
-    return kExitBadInput;
-  }
   if (options.law != "linear") {
     if (!options.from_run.empty()) {
       std::fprintf(stderr, "blendem: error: bench: --law is for the built-in beds; a run folder has its case's law\n");

@@ -25,7 +25,7 @@ KickTerms kick_terms(const Model& model, const State& state) {
 // the list was built, measured while the positions are at hand.
 double kick_and_drift_block(ParticleStore& p, const KickTerms& k, std::size_t b) {
   double worst2 = 0;
-  const std::size_t end = std::min(p.size(), (b + 1) * kReduceBlock);
+  const std::size_t end = std::min(p.owned(), (b + 1) * kReduceBlock);  // ghosts: their owners move them
   for (std::size_t i = b * kReduceBlock; i < end; ++i) {
     p.velocity[i] += k.half * (p.inv_mass[i] * p.force[i] + k.g);
     p.angular_velocity[i] += (k.half * p.inv_inertia[i]) * p.torque[i];
@@ -54,7 +54,7 @@ void note_motion(BlockDiagnostics& diag, std::uint32_t i, Vec3 x, Vec3 v, Vec3 w
 void kick_and_scan_block(ParticleStore& p, const KickTerms& k, std::size_t b, BlockDiagnostics& diag) {
   diag.max_speed2 = 0;
   diag.found_nan = false;
-  const std::size_t end = std::min(p.size(), (b + 1) * kReduceBlock);
+  const std::size_t end = std::min(p.owned(), (b + 1) * kReduceBlock);
   for (std::size_t i = b * kReduceBlock; i < end; ++i) {
     const Vec3 v = p.velocity[i] + k.half * (p.inv_mass[i] * p.force[i] + k.g);
     const Vec3 w = p.angular_velocity[i] + (k.half * p.inv_inertia[i]) * p.torque[i];
@@ -114,7 +114,7 @@ void scan_velocities(State& state) {
     BlockDiagnostics& diag = state.work.block_diagnostics[b];
     diag.max_speed2 = 0;
     diag.found_nan = false;
-    const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
+    const std::size_t end = std::min(p.owned(), (b + 1) * kReduceBlock);
     for (std::size_t i = b * kReduceBlock; i < end; ++i) {
       note_motion(diag, static_cast<std::uint32_t>(i), p.position[i], p.velocity[i], p.angular_velocity[i]);
     }

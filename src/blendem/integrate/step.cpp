@@ -89,6 +89,20 @@ void advance(const Model& model, State& state, std::uint64_t steps) {
 
 void step(const Model& model, State& state) { advance(model, state, 1); }
 
+double open_step(const Model& model, State& state) {
+  if (!state.work.initialized) initialize(model, state);
+  return timed(state, kPhaseIntegrate, [&] { return kick_and_drift(model, state); });
+}
+
+void close_step(const Model& model, State& state, double moved) {
+  advance_clock(model, state);
+  keep_neighbors(model, state, moved, true);
+  compute_forces(model, state);
+  note_overlaps(model, state);
+  timed(state, kPhaseIntegrate, [&] { kick_and_scan(model, state); });
+  checks(model, state);
+}
+
 void compute_forces(const Model& model, State& state) {
   timed(state, kPhasePairForces, [&] { pair_forces(model, state); });
   timed(state, kPhaseWallForces, [&] { wall_forces(model, state); });
@@ -155,6 +169,13 @@ void initialize(const Model& model, State& state) {
   state.work.initialized = true;
 }
 
+void adopt(const Model& model, State& state) {
+  prepare(model, state, true);
+  if (state.loads.size() != model.bodies.size()) state.loads.assign(model.bodies.size(), BodyLoad{});
+  state.neighbors.built_at.clear();  // the next close_step rebuilds
+  state.work.initialized = true;
+}
+
 void resume(const Model& model, State& state) {
   prepare(model, state, true);
   if (model.neighbor.wall_cull) measure_cull_budget(model, state);
@@ -168,7 +189,7 @@ void resume(const Model& model, State& state) {
 
 double kinetic_energy(const State& state) {
   const ParticleStore& p = state.particles;
-  return deterministic_sum<double>(p.size(), [&](std::size_t i) {
+  return deterministic_sum<double>(p.owned(), [&](std::size_t i) {  // a rank's own beads
     return 0.5 * (norm2(p.velocity[i]) / p.inv_mass[i] + norm2(p.angular_velocity[i]) / p.inv_inertia[i]);
   });
 }

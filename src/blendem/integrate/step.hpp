@@ -30,6 +30,20 @@ void step(const Model& model, State& state);
 // may have taken the next step's drift.
 void advance(const Model& model, State& state, std::uint64_t steps);
 
+// One step in two halves, for a caller that acts between the drift and the
+// forces (the ranks' exchange of ghosts, parallel/): open_step is the opening
+// half kick and the drift, and returns the largest displacement of a bead
+// since the list's build (INFINITY without a list); close_step is the rest
+// (clock, the list rebuilt when `moved` asks for it, forces, closing half
+// kick, guards). open_step then close_step with its result is step() bit for bit.
+double open_step(const Model& model, State& state);
+void close_step(const Model& model, State& state, double moved);
+
+// Sets up the workspace of a state whose beads and springs were put
+// together elsewhere (a rank's part of a split state, parallel/), keeping
+// its histories as they are; the list is rebuilt by the next close_step.
+void adopt(const Model& model, State& state);
+
 // Rebuilds the neighbor list now, carrying its springs over, with what depends
 // on it (the walls' cull budgets). `bench` uses it so that the spring carry has
 // its working size when the memory is counted.

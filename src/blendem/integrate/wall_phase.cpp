@@ -41,7 +41,7 @@ void provide_wall_sets(const Model& model, State& state, const double* turned, b
     if (!settled(b)) {
       float* floor = floors ? state.work.block_cull_floor.data() + b * bodies : nullptr;
       for (std::size_t k = 0; floor && k < bodies; ++k) floor[k] = INFINITY;
-      for (std::size_t i = b * kReduceBlock; i < std::min(n, (b + 1) * kReduceBlock); ++i) {
+      for (std::size_t i = b * kReduceBlock; i < std::min(p.owned(), (b + 1) * kReduceBlock); ++i) {
         if (needs(i)) {
           ++count;
         } else if (floor && p.wall_set[i] == kNoWallSet) {
@@ -59,7 +59,7 @@ void provide_wall_sets(const Model& model, State& state, const double* turned, b
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     if (first[b + 1] == first[b]) continue;  // most blocks, most steps
     std::uint32_t next = static_cast<std::uint32_t>(old_size + first[b]);
-    for (std::size_t i = b * kReduceBlock; i < std::min(n, (b + 1) * kReduceBlock); ++i)
+    for (std::size_t i = b * kReduceBlock; i < std::min(p.owned(), (b + 1) * kReduceBlock); ++i)
       if (needs(i)) p.wall_set[i] = next++;
   }
 }
@@ -104,7 +104,8 @@ void wall_forces(const Model& model, State& state) {
     BlockDiagnostics& diag = state.work.block_diagnostics[b];
     BodyLoad* loads = state.work.block_loads.data() + b * bodies;
     for (std::size_t k = 0; k < bodies; ++k) loads[k] = BodyLoad{};
-    const std::size_t end = std::min(n, (b + 1) * kReduceBlock);
+    // Ghosts meet the walls on the rank that owns them.
+    const std::size_t end = std::min(p.owned(), (b + 1) * kReduceBlock);
     std::uint64_t culled_tests = 0;
     // Tile by tile: a tile whose beads are all out of reach of a body, and
     // were at the last evaluation (their slots freed then), is not visited

@@ -14,6 +14,15 @@ RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, Neig
     // Cell by cell along the Morton curve becomes the array order; afterwards
     // each cell's particles are a contiguous, increasing run.
     old_index = grid.morton_order();
+    if (particles.ghosts > 0) {
+      // The owned beads in Morton order, the ghosts after them as they were
+      // (the exchange refers to them by index until the next rebuild).
+      const std::size_t owned = particles.owned();
+      std::size_t kept = 0;
+      for (const std::uint32_t from : old_index)
+        if (from < owned) old_index[kept++] = from;
+      for (std::size_t g = owned; g < particles.size(); ++g) old_index[kept++] = static_cast<std::uint32_t>(g);
+    }
     particles.apply_permutation(old_index);
     grid.assign(particles.position);
     outcome.resorted = true;

@@ -38,8 +38,14 @@ struct ParticleStore {
   bool rolling_history = false;
   std::vector<WallRolling> wall_rolling;
   std::vector<WallRolling> wall_rolling_spare;
+  // Split across ranks (domain/, parallel/): the last `ghosts` beads are
+  // copies of beads that other ranks own, there only to be partners in this
+  // rank's pairs. The step moves and the walls touch the others alone
+  // (owned()); the list and the pair forces take them all. 0 in one process.
+  std::size_t ghosts = 0;
 
   std::size_t size() const { return id.size(); }
+  std::size_t owned() const { return id.size() - ghosts; }
   WallSlots wall_slots_of(std::size_t i) const {
     return wall_set[i] == kNoWallSet ? WallSlots{} : wall_pool[wall_set[i]];
   }

@@ -1,0 +1,225 @@
+#include "blendem/parallel/mpi_ranks.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "blendem/integrate/guards.hpp"
+#include "blendem/integrate/step.hpp"
+#include "blendem/neighbor/rebuild_and_resort.hpp"
+
+namespace blendem {
+namespace {
+
+static_assert(std::is_trivially_copyable_v<BeadRecord> && std::is_trivially_copyable_v<PairRecord> &&
+              std::is_trivially_copyable_v<PartHeader> && std::is_trivially_copyable_v<BodyLoad>);
+
+void check(int code, const char* what) {
+  if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
+}
+
+template <class T>
+void put(std::vector<char>& bytes, const T* data, std::size_t count) {
+  const std::size_t at = bytes.size();
+  bytes.resize(at + count * sizeof(T));
+  if (count) std::memcpy(bytes.data() + at, data, count * sizeof(T));
+}
+
+template <class T>
+void take(const char*& at, const char* end, T* data, std::size_t count) {
+  if (static_cast<std::size_t>(end - at) < count * sizeof(T)) throw std::runtime_error("MPI: a short part");
+  if (count) std::memcpy(data, at, count * sizeof(T));
+  at += count * sizeof(T);
+}
+
+std::vector<char> bytes_of(const PartRecords& part) {
+  std::vector<char> bytes;
+  const std::uint64_t counts[3] = {part.loads.size(), part.beads.size(), part.pairs.size()};
+  put(bytes, &part.header, 1);
+  put(bytes, counts, 3);
+  put(bytes, part.loads.data(), part.loads.size());
+  put(bytes, part.beads.data(), part.beads.size());
+  put(bytes, part.pairs.data(), part.pairs.size());
+  return bytes;
+}
+
+PartRecords records_from(const char* at, const char* end) {
+  PartRecords part;
+  std::uint64_t counts[3];
+  take(at, end, &part.header, 1);
+  take(at, end, counts, 3);
+  part.loads.resize(counts[0]);
+  part.beads.resize(counts[1]);
+  part.pairs.resize(counts[2]);
+  take(at, end, part.loads.data(), part.loads.size());
+  take(at, end, part.beads.data(), part.beads.size());
+  take(at, end, part.pairs.data(), part.pairs.size());
+  return part;
+}
+
+// Keeps this rank's part of `split` and, from the others' ghosts, what it
+// sends to whom; the ghosts it receives from each rank.
+void keep_part(SplitState& split, MpiPart& part) {
+  const int ranks = part.size;
+  part.cut = split.cut;
+  part.send_ids.assign(ranks, {});
+  for (int q = 0; q < ranks; ++q) {
+    if (q == part.rank) continue;
+    const RankPart& other = split.ranks[q];
+    const ParticleStore& p = other.state.particles;
+    for (std::size_t g = 0; g < p.ghosts; ++g)
+      if (other.ghost_rank[g] == static_cast<std::uint32_t>(part.rank)) part.send_ids[q].push_back(p.id[p.owned() + g]);
+  }
+  part.mine = std::move(split.ranks[part.rank]);
+  part.receive_slots.assign(ranks, {});
+  const ParticleStore& p = part.mine.state.particles;
+  for (std::size_t g = 0; g < p.ghosts; ++g)
+    part.receive_slots[part.mine.ghost_rank[g]].push_back(static_cast<std::uint32_t>(p.owned() + g));
+}
+
+// The send lists as local indices, after a rebuild that may have re-sorted the owned beads.
+void index_sends(MpiPart& part) {
+  const ParticleStore& p = part.mine.state.particles;
+  std::uint32_t top = 0;
+  for (std::uint32_t id : p.id) top = std::max(top, id);
+  for (const auto& ids : part.send_ids)
+    for (std::uint32_t id : ids) top = std::max(top, id);
+  std::vector<std::uint32_t> local(top + 1, 0xFFFFFFFFu);
+  for (std::size_t l = 0; l < p.owned(); ++l) local[p.id[l]] = static_cast<std::uint32_t>(l);
+  part.send_index.assign(part.send_ids.size(), {});
+  for (std::size_t q = 0; q < part.send_ids.size(); ++q)
+    for (std::uint32_t id : part.send_ids[q]) {
+      if (local[id] == 0xFFFFFFFFu) throw std::logic_error("MPI: a ghost that its owner does not hold");
+      part.send_index[q].push_back(local[id]);
+    }
+}
+
+// Each ghost's position, velocity and spin from its owner.
+void exchange_ghosts(MpiPart& part) {
+  ParticleStore& p = part.mine.state.particles;
+  const int ranks = part.size;
+  std::vector<std::vector<Vec3>> out(ranks), in(ranks);
+  std::vector<MPI_Request> requests;
+  for (int q = 0; q < ranks; ++q) {
+    if (!part.receive_slots[q].empty()) {
+      in[q].resize(3 * part.receive_slots[q].size());
+      requests.emplace_back();
+      check(MPI_Irecv(in[q].data(), static_cast<int>(in[q].size() * 3), MPI_DOUBLE, q, 1, part.comm,
+                      &requests.back()),
+            "receiving ghosts");
+    }
+  }
+  for (int q = 0; q < ranks; ++q) {
+    if (part.send_index[q].empty()) continue;
+    std::vector<Vec3>& o = out[q];
+    o.reserve(3 * part.send_index[q].size());
+    for (std::uint32_t i : part.send_index[q]) {
+      o.push_back(p.position[i]);
+      o.push_back(p.velocity[i]);
+      o.push_back(p.angular_velocity[i]);
+    }
+    part.bytes_sent += o.size() * sizeof(Vec3);
+    requests.emplace_back();
+    check(MPI_Isend(o.data(), static_cast<int>(o.size() * 3), MPI_DOUBLE, q, 1, part.comm, &requests.back()),
+          "sending ghosts");
+  }
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "the ghosts' exchange");
+  for (int q = 0; q < ranks; ++q)
+    for (std::size_t k = 0; k < part.receive_slots[q].size(); ++k) {
+      const std::uint32_t l = part.receive_slots[q][k];
+      p.position[l] = in[q][3 * k];
+      p.velocity[l] = in[q][3 * k + 1];
+      p.angular_velocity[l] = in[q][3 * k + 2];
+    }
+}
+
+std::vector<PartRecords> all_records(MpiPart& part) {
+  const std::vector<char> mine = bytes_of(records_of(part.mine.state));
+  const int ranks = part.size;
+  long long size = static_cast<long long>(mine.size());
+  std::vector<long long> sizes(ranks);
+  check(MPI_Allgather(&size, 1, MPI_LONG_LONG, sizes.data(), 1, MPI_LONG_LONG, part.comm), "counting the parts");
+  std::vector<int> counts(ranks), offsets(ranks);
+  long long total = 0;
+  for (int q = 0; q < ranks; ++q) {
+    if (total + sizes[q] > 0x7FFFFFFF) throw std::runtime_error("MPI: the parts exceed 2 GB (a rebuild's all-gather)");
+    offsets[q] = static_cast<int>(total);
+    counts[q] = static_cast<int>(sizes[q]);
+    total += sizes[q];
+  }
+  std::vector<char> all(static_cast<std::size_t>(total));
+  check(MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, all.data(), counts.data(), offsets.data(),
+                       MPI_BYTE, part.comm),
+        "gathering the parts");
+  part.bytes_sent += mine.size() * static_cast<std::uint64_t>(ranks - 1);
+  std::vector<PartRecords> parts;
+  for (int q = 0; q < ranks; ++q) parts.push_back(records_from(all.data() + offsets[q], all.data() + offsets[q] + counts[q]));
+  return parts;
+}
+
+}  // namespace
+
+MpiPart split_across(const Model& model, const State& whole, MPI_Comm comm) {
+  MpiPart part;
+  part.comm = comm;
+  check(MPI_Comm_rank(comm, &part.rank), "MPI_Comm_rank");
+  check(MPI_Comm_size(comm, &part.size), "MPI_Comm_size");
+  SplitState split = split_state(model, whole, static_cast<unsigned>(part.size));
+  keep_part(split, part);
+  index_sends(part);
+  return part;
+}
+
+void initialize_across(const Model& model, MpiPart& part) {
+  initialize(model, part.mine.state);
+  index_sends(part);  // the first build re-sorts
+}
+
+RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSettings& settings) {
+  RankStepOutcome outcome;
+  const double moved_here = open_step(model, part.mine.state);
+  double moved = part.mine.state.particles.owned() > 0 ? moved_here : 0;  // an empty rank has no list: ∞
+  exchange_ghosts(part);
+  check(MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, part.comm), "the largest displacement");
+  if (moved > kRebuildDisplacementFraction * model.neighbor.skin) {
+    std::vector<PartRecords> parts = all_records(part);
+    std::vector<std::uint32_t> was;  // by id, the rank that owned it
+    for (std::uint32_t q = 0; q < parts.size(); ++q)
+      for (const BeadRecord& b : parts[q].beads) {
+        if (b.id >= was.size()) was.resize(b.id + 1, 0);
+        was[b.id] = q;
+      }
+    const State whole = whole_of(parts);
+    Decomposition cut = part.cut;
+    std::vector<std::size_t> counts(cut.ranks(), 0);
+    for (const Vec3& r : whole.particles.position) ++counts[owner_of(cut, r)];
+    if (imbalance(counts) > settings.rebalance_above) {
+      cut = bisect(whole.particles.position, split_domain(model, whole.particles), cut.ranks());
+      outcome.rebalanced = true;
+    }
+    for (std::size_t i = 0; i < whole.particles.size(); ++i)
+      outcome.migrated += owner_of(cut, whole.particles.position[i]) != was[whole.particles.id[i]];
+    SplitState split = split_state(model, whole, cut);
+    keep_part(split, part);
+    adopt(model, part.mine.state);
+    outcome.rebuilt = true;
+  }
+  int fault = 0;
+  std::string what;
+  try {
+    close_step(model, part.mine.state, moved);
+  } catch (const StepFault& e) {
+    fault = 1;
+    what = e.what();
+  }
+  check(MPI_Allreduce(MPI_IN_PLACE, &fault, 1, MPI_INT, MPI_MAX, part.comm), "the guards");
+  if (fault) throw StepFault(what.empty() ? "a guard tripped on another rank" : what);
+  if (outcome.rebuilt) index_sends(part);
+  return outcome;
+}
+
+State gather_across(MpiPart& part) { return whole_of(all_records(part)); }
+
+}  // namespace blendem

@@ -1,0 +1,52 @@
+#pragma once
+// One case split across MPI ranks (issue 29; built with MPI only:
+// BLENDEM_WITH_MPI). Each process holds its rank's part of split_state's
+// split (its own beads, then its ghosts), and the steps are step_ranks's,
+// with MPI carrying what passes between the parts: each step the ghosts'
+// motion from their owners (point to point, one message a neighbouring rank
+// each way) and the largest displacement (all-reduce); at a rebuild every
+// rank's beads with their springs and wall slots to every rank (all-gather),
+// which then cut and split the same whole alike and keep their own part.
+//
+// The all-gather at the rebuilds moves the whole state (some 200 bytes a bead
+// to every rank, every few tens of steps): simple and exactly the in-process
+// split's, and the first thing to replace by moves between neighbouring
+// ranks alone when the ranks are many (docs/SCALING.md).
+#include <mpi.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "blendem/parallel/split_state.hpp"
+#include "blendem/parallel/step_ranks.hpp"
+
+namespace blendem {
+
+struct MpiPart {
+  MPI_Comm comm = MPI_COMM_WORLD;
+  int rank = 0, size = 1;
+  Decomposition cut;
+  RankPart mine;
+  // To each rank: the ids of this rank's beads that it holds as ghosts, in
+  // its ghost order, and their local indices here (after each rebuild).
+  std::vector<std::vector<std::uint32_t>> send_ids, send_index;
+  // From each rank: the local indices of the ghosts it fills, in its order.
+  std::vector<std::vector<std::uint32_t>> receive_slots;
+  std::uint64_t bytes_sent = 0;  // since the split: the ghosts' motion and the rebuilds' parts
+};
+
+// Every rank holds the same `whole` (the fill is the same everywhere); each
+// keeps its part of the cut by counts into the communicator's size.
+MpiPart split_across(const Model& model, const State& whole, MPI_Comm comm);
+
+// initialize() of each rank's part.
+void initialize_across(const Model& model, MpiPart& part);
+
+// One step of every rank together (collective). A guard that trips on any
+// rank throws StepFault on every rank.
+RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSettings& settings = {});
+
+// The whole state on every rank (collective): whole_of over every rank's records.
+State gather_across(MpiPart& part);
+
+}  // namespace blendem

@@ -1,0 +1,52 @@
+#include "blendem/parallel/step_ranks.hpp"
+
+#include <algorithm>
+
+#include "blendem/integrate/step.hpp"
+#include "blendem/neighbor/rebuild_and_resort.hpp"
+
+namespace blendem {
+
+void initialize_ranks(const Model& model, SplitState& split) {
+  for (RankPart& part : split.ranks) initialize(model, part.state);
+  link_ghosts(split);  // the first build re-sorts
+}
+
+RankStepOutcome step_ranks(const Model& model, SplitState& split, const RankStepSettings& settings) {
+  RankStepOutcome outcome;
+  double moved = 0;  // over every rank's own beads: each bead is owned once
+  for (RankPart& part : split.ranks) {
+    const double moved_here = open_step(model, part.state);
+    if (part.state.particles.owned() > 0) moved = std::max(moved, moved_here);  // an empty rank has no list: ∞
+  }
+  refresh_ghosts(split);
+  if (moved > kRebuildDisplacementFraction * model.neighbor.skin) {
+    // Every rank rebuilds: the beads go where their boxes now are.
+    const State whole = gather_state(split);
+    std::vector<std::uint32_t> was;  // by id, the rank that owned it
+    for (std::uint32_t r = 0; r < split.ranks.size(); ++r) {
+      const ParticleStore& p = split.ranks[r].state.particles;
+      for (std::size_t l = 0; l < p.owned(); ++l) {
+        if (p.id[l] >= was.size()) was.resize(p.id[l] + 1, 0);
+        was[p.id[l]] = r;
+      }
+    }
+    Decomposition cut = split.cut;
+    std::vector<std::size_t> counts(cut.ranks(), 0);
+    for (const Vec3& r : whole.particles.position) ++counts[owner_of(cut, r)];
+    if (imbalance(counts) > settings.rebalance_above) {
+      cut = bisect(whole.particles.position, split_domain(model, whole.particles), cut.ranks());
+      outcome.rebalanced = true;
+    }
+    for (std::size_t i = 0; i < whole.particles.size(); ++i)
+      outcome.migrated += owner_of(cut, whole.particles.position[i]) != was[whole.particles.id[i]];
+    split = split_state(model, whole, cut);
+    for (RankPart& part : split.ranks) adopt(model, part.state);
+    outcome.rebuilt = true;
+  }
+  for (RankPart& part : split.ranks) close_step(model, part.state, moved);
+  if (outcome.rebuilt) link_ghosts(split);  // the rebuild may have re-sorted
+  return outcome;
+}
+
+}  // namespace blendem
