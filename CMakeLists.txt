@@ -77,6 +77,9 @@ endif()
 configure_file(src/blendem/core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/blendem/core/version.hpp)
 
 file(GLOB BLENDEM_APP_SOURCES CONFIGURE_DEPENDS src/blendem/app/*.cpp)
+if(NOT BLENDEM_WITH_MPI)
+  list(FILTER BLENDEM_APP_SOURCES EXCLUDE REGEX ".*/mpi_[^/]*\\.cpp$")
+endif()
 add_executable(blendem ${BLENDEM_APP_SOURCES})
 target_link_libraries(blendem PRIVATE blendem_lib CLI11::CLI11)
 

@@ -46,6 +46,10 @@ if(BLENDEM_WITH_MPI)
     set_tests_properties(mpi_split_${ranks} PROPERTIES ENVIRONMENT
                          "${BLENDEM_TEST_ENVIRONMENT};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endforeach()
+  # `mpirun -np N blendem run`: the same files as one process (tests/mpi/mpi_run.py).
+  add_test(NAME mpi_run
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_run.py $<TARGET_FILE:blendem>
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi-run-work)
 endif()
 
 # VTK's own reader checks the .vtp/.pvd output (Debian's python3-vtk9).

@@ -1,6 +1,8 @@
-// Launched as several MPI ranks (mpirun -np N, srun with an MPI plugin), this
-// one-process blendem refuses at once in one line (each copy would run the
-// whole case into the same folder), writing nothing; as one rank it runs.
+// Launched as several MPI ranks (mpirun -np N, srun with an MPI plugin), a
+// blendem built without MPI refuses `run` at once in one line (each copy would
+// run the whole case into the same folder), writing nothing, and says how to
+// build with MPI; `bench` and `study` are refused by any build; as one rank
+// each runs. (With MPI, `run` across ranks: tests/mpi/mpi_run.py, under a real mpirun.)
 #include <cstdlib>
 
 #include "bad_case_fixture.hpp"
@@ -20,10 +22,14 @@ TEST_F(BadCase, SeveralMpiRanksAreRefusedBeforeAnythingIsWritten) {
   std::ofstream(file, std::ios::binary) << reference_text();
   {
     const LauncherVariable ranks("OMPI_COMM_WORLD_SIZE", "2");
+#ifndef BLENDEM_WITH_MPI
     const Outcome o = run("run " + file.string() + " --out " + out.string());
     expect_one_line_error(o, "launched as 2 MPI ranks (OMPI_COMM_WORLD_SIZE=2)");
-    EXPECT_NE(o.err.find("run it without mpirun"), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find("built without MPI: install libopenmpi-dev"), std::string::npos) << o.err;
     EXPECT_FALSE(fs::exists(out));
+#endif
+    const Outcome study = run("study " + file.string());
+    expect_one_line_error(study, "launched as 2 MPI ranks (OMPI_COMM_WORLD_SIZE=2)");
     // check reads and writes nothing: it is not refused.
     EXPECT_EQ(run("check " + file.string()).code, 0);
   }

@@ -214,7 +214,7 @@ void set_up_logging(const std::string& dir, bool append, bool quiet) {
 
 }  // namespace
 
-int run_command(const RunOptions& options) {
+int run_command(const RunOptions& options, RunStepper* stepper) {
   RunSetup setup;
   int threads = 0;
   try {
@@ -230,6 +230,7 @@ int run_command(const RunOptions& options) {
     return kExitBadInput;
   }
   setup.threads = threads;
+  setup.stepper = stepper;
   set_up_logging(setup.out_dir, setup.resumed, options.quiet);
   return run_loop(setup, options);
 }

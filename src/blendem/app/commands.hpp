@@ -19,7 +19,9 @@ struct RunOptions {
   bool force = false, quiet = false;
   std::uint64_t stop_at_step = 0;  // 0: run to the end
 };
-int run_command(const RunOptions& options);
+struct RunStepper;
+// `stepper`: how the run steps when not in this process alone (app/mpi_run.hpp); null: here.
+int run_command(const RunOptions& options, RunStepper* stepper = nullptr);
 
 int check_command(const std::string& case_file);
 

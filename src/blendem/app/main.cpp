@@ -8,6 +8,9 @@
 #include <string>
 
 #include "blendem/app/commands.hpp"
+#ifdef BLENDEM_WITH_MPI
+#include "blendem/app/mpi_run.hpp"
+#endif
 #include "blendem/core/version.hpp"
 #include "blendem/geometry/ribbon_mixer.hpp"
 #include "blendem/core/input_error.hpp"
@@ -204,14 +207,31 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "blendem: error: %s (see blendem --help)\n", e.what());
     return kExitBadInput;
   }
-  // This build runs one process: launched as several ranks, each would run
-  // the whole case into the same folder. Refused before anything is written.
+  // Launched as several ranks: `run` runs its case across them where this
+  // build has MPI; otherwise, and for every other command, each copy would do
+  // the whole work into the same files. Refused before anything is written.
   std::string variable;
   if (const int ranks = launched_ranks(variable); (*run_cmd || *bench_cmd || *study_cmd) && ranks > 1) {
+#ifdef BLENDEM_WITH_MPI
+    if (*run_cmd) {
+      try {
+        return run_across_ranks(run);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "blendem: error: %s\n", e.what());
+        return kExitFailure;
+      }
+    }
     std::fprintf(stderr,
-                 "blendem: error: launched as %d MPI ranks (%s), but this blendem runs one process: one case across "
-                 "ranks is not built yet (issue 29); run it without mpirun, its threads on the cores (--threads)\n",
+                 "blendem: error: launched as %d MPI ranks (%s): `blendem %s` runs as one process (only `run` takes "
+                 "ranks); run it without mpirun, its threads on the cores (--threads)\n",
+                 ranks, variable.c_str(), *bench_cmd ? "bench" : "study");
+#else
+    std::fprintf(stderr,
+                 "blendem: error: launched as %d MPI ranks (%s), but this blendem was built without MPI: install "
+                 "libopenmpi-dev and build again (make, or cmake -DBLENDEM_MPI=ON), or run it without mpirun, its "
+                 "threads on the cores (--threads)\n",
                  ranks, variable.c_str());
+#endif
     return kExitBadInput;
   }
   // The commands report their own failures; this is the last resort, so that

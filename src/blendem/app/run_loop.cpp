@@ -131,6 +131,7 @@ nlohmann::json summary_of(const RunSetup& s, const std::string& status, const st
       {"status", status},
       {"resumed", s.resumed},
       {"threads", s.threads},
+      {"ranks", s.stepper ? s.stepper->ranks() : 1},
       {"particles", state.particles.size()},
       {"steps", state.step},
       {"simulated_time_s", state.time},
@@ -231,8 +232,9 @@ int run_loop(RunSetup& s, const RunOptions& options) {
   const auto series_every = std::max<std::uint64_t>(1, std::llround(c.output.series_interval / dt));
   const std::uint64_t snapshot_every =
       c.output.snapshot_interval > 0 ? std::max<std::uint64_t>(1, std::llround(c.output.snapshot_interval / dt)) : 0;
-  spdlog::info("blendem {} — {} case '{}' at step {}, {} particles, {} threads, output in {}", kVersion,
-               s.resumed ? "resuming" : "starting", c.name, state.step, state.particles.size(), s.threads, s.out_dir);
+  spdlog::info("blendem {} — {} case '{}' at step {}, {} particles, {}{} threads, output in {}", kVersion,
+               s.resumed ? "resuming" : "starting", c.name, state.step, state.particles.size(),
+               s.stepper ? std::to_string(s.stepper->ranks()) + " ranks × " : "", s.threads, s.out_dir);
   const std::uint64_t analysis_every =
       c.analysis.interval > 0 ? std::max<std::uint64_t>(1, std::llround(c.analysis.interval / dt)) : 0;
   install_stop_handlers();
@@ -256,6 +258,7 @@ int run_loop(RunSetup& s, const RunOptions& options) {
   auto write_checkpoint_now = [&] {
     record.series = series->digest();
     if (mixing) record.mixing = mixing->digest(), record.surface = surface->digest();
+    if (s.stepper) s.stepper->before_checkpoint(model, state);
     write_checkpoint(checkpoint, state, s.case_hash, record);
     checkpointed = state.step;
   };
@@ -339,7 +342,10 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       if (options.stop_at_step > 0) next = std::min(next, std::max(options.stop_at_step, state.step + 1));
       core_share.start(), window_share.start();
       raise_at_step.check(state.step, true);
-      advance(model, state, next - state.step);
+      if (s.stepper)
+        s.stepper->advance(model, state, next - state.step);
+      else
+        advance(model, state, next - state.step);
       core_share.stop(), window_share.stop();
       // Measured over stretches of some seconds of stepping, so that a short
       // hiccup does not warn; said once.

@@ -14,6 +14,17 @@
 
 namespace blendem {
 
+// How the loop steps the state when it is not stepped in this process alone
+// (across MPI ranks: app/mpi_run.hpp). Outside the hot loops, so an interface.
+struct RunStepper {
+  virtual ~RunStepper() = default;
+  // `steps` steps; `state` is then the whole state again, for the outputs.
+  virtual void advance(const Model& model, State& state, std::uint64_t steps) = 0;
+  // Makes `state` a checkpoint's (its list built at its positions).
+  virtual void before_checkpoint(const Model& model, State& state) = 0;
+  virtual int ranks() const = 0;
+};
+
 struct RunSetup {
   Case run_case;
   std::string out_dir;
@@ -24,6 +35,7 @@ struct RunSetup {
   nlohmann::json fill;          // fill.json: the settled bed's report
   BedLabels labels;             // labels.bin: the classifications of t = 0
   FolderRecord record;          // what the folder held at the last checkpoint (a resume starts from it)
+  RunStepper* stepper = nullptr;  // null: advance() in this process
 };
 
 // What the run folder `dir` holds up to the state's time: each series' rows,

@@ -67,6 +67,26 @@ std::uint32_t largest_id(const std::vector<std::uint32_t>& ids) {
   return ids.empty() ? 0 : *std::max_element(ids.begin(), ids.end());
 }
 
+// The pairs in contact that this part counts for the whole: those of two
+// owned beads, and of an owned bead and a ghost where the owned one has the
+// lower id (the ghost's owner counts the others). The list's rows of owned
+// beads list every pair with one (a ghost comes after them).
+std::uint64_t owned_contacts(const State& part) {
+  const ParticleStore& p = part.particles;
+  const NeighborList& list = part.neighbors;
+  if (list.row_count() != p.size()) return part.diagnostics.contacts;
+  std::uint64_t count = 0;
+  for (std::size_t i = 0; i < p.owned(); ++i)
+    for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
+      const std::uint32_t j = list.neighbors[list.slot(i, k)];
+      if (j == i) continue;  // padding
+      const double reach = p.radius[i] + p.radius[j];
+      if (norm2(p.position[j] - p.position[i]) >= reach * reach) continue;
+      count += j < p.owned() || p.id[i] < p.id[j];
+    }
+  return count;
+}
+
 }  // namespace
 
 double halo_of(const Model& model, const ParticleStore& particles) {
@@ -153,6 +173,7 @@ PartRecords records_of(const State& part) {
   out.header.rolling_history = p.rolling_history;
   out.header.bodies = static_cast<std::uint32_t>(part.loads.size());
   out.header.diagnostics = part.diagnostics;
+  if (p.ghosts > 0) out.header.diagnostics.contacts = owned_contacts(part);
   out.loads = part.loads;
   out.beads.resize(p.owned());
   for (std::size_t l = 0; l < p.owned(); ++l) {
@@ -240,7 +261,22 @@ State whole_of(const std::vector<PartRecords>& parts) {
   whole.time = head.time;
   whole.step = head.step;
   whole.rebuilds = head.rebuilds;
+  // The counts summed, the extremes taken (a pair across two ranks is counted on both).
   whole.diagnostics = head.diagnostics;
+  for (std::size_t r = 1; r < parts.size(); ++r) {
+    const StepDiagnostics& d = parts[r].header.diagnostics;
+    StepDiagnostics& w = whole.diagnostics;
+    w.contacts += d.contacts;
+    w.wall_contacts += d.wall_contacts;
+    w.lost_wall_histories += d.lost_wall_histories;
+    w.culled_wall_tests += d.culled_wall_tests;
+    if (d.max_overlap_fraction > w.max_overlap_fraction) {
+      w.max_overlap_fraction = d.max_overlap_fraction;
+      w.max_overlap_with_wall = d.max_overlap_with_wall;
+    }
+    w.max_speed = std::max(w.max_speed, d.max_speed);
+    w.found_nan = w.found_nan || d.found_nan;
+  }
   whole.loads.assign(head.bodies, BodyLoad{});
   for (const PartRecords& part : parts) {
     for (std::size_t k = 0; k < whole.loads.size() && k < part.loads.size(); ++k) whole.loads[k] += part.loads[k];

@@ -1,0 +1,183 @@
+#include "blendem/app/mpi_run.hpp"
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+
+#include "blendem/app/run_loop.hpp"
+#include "blendem/app/signals.hpp"
+#include "blendem/core/input_error.hpp"
+#include "blendem/integrate/guards.hpp"
+#include "blendem/integrate/step.hpp"
+#include "blendem/io/case_file.hpp"
+#include "blendem/parallel/mpi_ranks.hpp"
+
+namespace fs = std::filesystem;
+
+namespace blendem {
+namespace {
+
+// What rank 0 tells the others, broadcast as two words: the command and its steps.
+enum Command : std::uint64_t { kStart = 1, kAdvance = 2, kEnd = 3 };
+
+void tell(Command command, std::uint64_t steps = 0) {
+  std::uint64_t words[2] = {command, steps};
+  MPI_Bcast(words, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+}
+
+std::pair<Command, std::uint64_t> hear() {
+  std::uint64_t words[2] = {0, 0};
+  MPI_Bcast(words, 2, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  return {static_cast<Command>(words[0]), words[1]};
+}
+
+// The whole state from rank 0 to every rank (at the start): one part that owns every bead.
+State broadcast_whole(const State* whole) {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  std::vector<char> bytes;
+  if (rank == 0) {
+    const PartRecords records = records_of(*whole);
+    bytes.resize(sizeof(PartHeader) + 3 * sizeof(std::uint64_t));
+    std::memcpy(bytes.data(), &records.header, sizeof(PartHeader));
+    const std::uint64_t counts[3] = {records.loads.size(), records.beads.size(), records.pairs.size()};
+    std::memcpy(bytes.data() + sizeof(PartHeader), counts, sizeof counts);
+    auto append = [&](const auto& v) {
+      const std::size_t at = bytes.size();
+      bytes.resize(at + v.size() * sizeof(v[0]));
+      if (!v.empty()) std::memcpy(bytes.data() + at, v.data(), v.size() * sizeof(v[0]));
+    };
+    append(records.loads);
+    append(records.beads);
+    append(records.pairs);
+  }
+  long long size = static_cast<long long>(bytes.size());
+  MPI_Bcast(&size, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  if (size > 0x7FFFFFFF) throw std::runtime_error("MPI: the state exceeds 2 GB (its broadcast at the start)");
+  bytes.resize(static_cast<std::size_t>(size));
+  MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+  PartRecords records;
+  std::uint64_t counts[3];
+  std::memcpy(&records.header, bytes.data(), sizeof(PartHeader));
+  std::memcpy(counts, bytes.data() + sizeof(PartHeader), sizeof counts);
+  const char* at = bytes.data() + sizeof(PartHeader) + sizeof counts;
+  auto take = [&](auto& v, std::uint64_t n) {
+    v.resize(n);
+    if (n) std::memcpy(v.data(), at, n * sizeof(v[0]));
+    at += n * sizeof(v[0]);
+  };
+  take(records.loads, counts[0]);
+  take(records.beads, counts[1]);
+  take(records.pairs, counts[2]);
+  return whole_of({records});
+}
+
+// Every rank's part of the whole, set up to take the next step.
+MpiPart start_part(const Model& model, const State* whole_on_root) {
+  const State whole = broadcast_whole(whole_on_root);
+  MpiPart part = split_across(model, whole, MPI_COMM_WORLD);
+  adopt(model, part.mine.state);
+  return part;
+}
+
+// `steps` steps of every rank; false when a guard tripped (on every rank alike).
+bool advance_part(const Model& model, MpiPart& part, std::uint64_t steps) {
+  for (std::uint64_t s = 0; s < steps; ++s) step_across(model, part);
+  return true;
+}
+
+class MpiRunStepper final : public RunStepper {
+ public:
+  void advance(const Model& model, State& state, std::uint64_t steps) override {
+    if (!part_) {
+      tell(kStart);
+      part_ = start_part(model, &state);
+    }
+    tell(kAdvance, steps);
+    advance_part(model, *part_, steps);  // a guard's StepFault goes to the run loop, as in one process
+    State whole = gather_across(*part_);
+    state.particles = std::move(whole.particles);
+    state.neighbors = std::move(whole.neighbors);
+    state.loads = std::move(whole.loads);
+    state.diagnostics = whole.diagnostics;
+    state.time = whole.time;
+    state.step = whole.step;
+    state.rebuilds = whole.rebuilds;
+    state.overlap_beyond_steps = whole.overlap_beyond_steps;
+  }
+  void before_checkpoint(const Model& model, State& state) override {
+    // The gathered list holds the live pairs alone; a checkpoint's is built at its positions.
+    if (part_) rebuild_neighbors(model, state);
+  }
+  int ranks() const override {
+    int n = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &n);
+    return n;
+  }
+
+ private:
+  std::optional<MpiPart> part_;
+};
+
+// Ranks 1 and up: the case's model, then what rank 0 asks for.
+int serve(const RunOptions& options) {
+  std::optional<Model> model;
+  try {
+    apply_thread_count(options.threads);
+    if (options.resume_dir.empty()) {
+      model = load_case(options.case_file).model;
+    } else {
+      CaseLoadOptions load;
+      load.mesh_dir = (fs::path(options.resume_dir) / "meshes").string();
+      model = load_case((fs::path(options.resume_dir) / "case.toml").string(), load).model;
+    }
+  } catch (const std::exception&) {
+    // Rank 0 reads the same case and says what is wrong with it.
+  }
+  install_stop_handlers();  // a signal to the job is rank 0's to act on; the others carry on until told
+  std::optional<MpiPart> part;
+  for (;;) {
+    const auto [command, steps] = hear();
+    if (command == kEnd) return model ? kExitOk : kExitBadInput;
+    if (!model) MPI_Abort(MPI_COMM_WORLD, kExitBadInput);
+    try {
+      if (command == kStart) part = start_part(*model, nullptr);
+      if (command == kAdvance) {
+        advance_part(*model, *part, steps);
+        gather_across(*part);
+      }
+    } catch (const StepFault&) {
+      // Rank 0 has it too, and reports it.
+    }
+  }
+}
+
+}  // namespace
+
+int run_across_ranks(const RunOptions& options) {
+  MPI_Init(nullptr, nullptr);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  int code = kExitOk;
+  if (rank == 0) {
+    MpiRunStepper stepper;
+    try {
+      code = run_command(options, &stepper);
+    } catch (...) {
+      tell(kEnd);  // the others are waiting for the next command
+      MPI_Finalize();
+      throw;
+    }
+    tell(kEnd);
+  } else {
+    code = serve(options);
+  }
+  MPI_Finalize();
+  return code;
+}
+
+}  // namespace blendem

@@ -1,0 +1,17 @@
+#pragma once
+// `blendem run` launched as several MPI ranks (mpirun -np N, srun): built
+// with MPI only (BLENDEM_WITH_MPI). Rank 0 is the run as in one process: it
+// reads the case, fills or resumes, writes every output and the checkpoints,
+// and steps through a RunStepper that hands the steps to every rank
+// (parallel/mpi_ranks.hpp) and gathers the whole state back for the outputs.
+// The other ranks read the case's model and serve rank 0 until it says the
+// run is over. A checkpoint is the whole state, so any rank count resumes it.
+#include "blendem/app/commands.hpp"
+
+namespace blendem {
+
+// MPI_Init, the run on every rank, MPI_Finalize; the exit code of the run
+// (rank 0's; the other ranks 0, or 2 where the case could not be read there either).
+int run_across_ranks(const RunOptions& options);
+
+}  // namespace blendem

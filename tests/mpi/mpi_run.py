@@ -1,0 +1,135 @@
+#!/usr/bin/python3
+"""`mpirun -np N blendem run CASE` (a build with MPI): the same files as one
+process, the series and indices to the bar of ARCHITECTURE.md ("Across MPI
+ranks"): every row's kinetic energy within 1e-6 of one process's, the contacts
+counted alike, the loads within 1e-4 of their column's largest, the Lacey
+indices within 1e-9; stopped at 2 ranks and resumed at 1 and at 3, the same;
+SIGTERM to the job checkpoints; bench and study launched as ranks refuse in one line.
+
+usage: mpi_run.py BLENDEM_EXE WORK_DIR
+"""
+import csv
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from cli_cases import Checks, tiny_paddle_case  # noqa: E402
+
+exe, work = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+check = Checks()
+env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1",
+           OMPI_MCA_rmaps_base_oversubscribe="1")
+case = os.path.join(work, "tiny.toml")
+with open(case, "w") as f:
+    f.write(tiny_paddle_case(0.015, 0.005))  # 1500 beads, 1500 steps: the ranks' runs stay within round-off grown
+
+
+def blendem(*args, ranks=None, timeout=300):
+    argv = ([shutil.which("mpirun") or "mpirun", "-np", str(ranks)] if ranks else []) + [exe, *args]
+    return subprocess.run(argv, env=env, capture_output=True, text=True, timeout=timeout)
+
+
+def table(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+
+def same_run(ref, got, what):
+    """got's series, indices and surface against ref's, to the bar."""
+    h, a = table(os.path.join(ref, "series.csv"))
+    h2, b = table(os.path.join(got, "series.csv"))
+    check(h == h2 and len(a) == len(b), f"{what}: series.csv has {len(b)} rows of {h2[:3]}…, one process {len(a)}")
+    if h != h2 or len(a) != len(b):
+        return
+    for k, name in enumerate(h):
+        x = [float(r[k]) for r in a]
+        y = [float(r[k]) for r in b]
+        scale = max(abs(v) for v in x) or 1.0
+        if name in ("contacts", "wall_contacts", "leaks"):
+            check(x == y, f"{what}: {name} {y} against {x}")
+        elif name == "kinetic_energy_J":
+            worst = max(abs(p - q) / max(abs(p), 1e-300) for p, q in zip(x, y))
+            check(worst < 1e-6, f"{what}: kinetic energy off by {worst:.3g} of one process's")
+        elif name != "time_s":
+            worst = max(abs(p - q) for p, q in zip(x, y)) / scale
+            check(worst < 1e-4, f"{what}: {name} off by {worst:.3g} of its largest")
+        else:
+            check(x == y, f"{what}: the rows' times differ")
+    h, a = table(os.path.join(ref, "mixing.csv"))
+    _, b = table(os.path.join(got, "mixing.csv"))
+    lacey = h.index("lacey")
+    check(len(a) == len(b) and all(abs(float(p[lacey]) - float(q[lacey])) < 1e-9 for p, q in zip(a, b)),
+          f"{what}: mixing.csv's Lacey indices differ from one process's")
+    check(sorted(os.listdir(os.path.join(ref, "snapshots"))) == sorted(os.listdir(os.path.join(got, "snapshots"))),
+          f"{what}: other snapshots")
+
+
+one = os.path.join(work, "one")
+r = blendem("run", case, "--out", one, "--threads", "1", "--quiet")
+check(r.returncode == 0, f"one process: exit {r.returncode}: {r.stderr[-400:]}")
+for ranks in (1, 2, 3, 4):
+    out = os.path.join(work, f"ranks{ranks}")
+    r = blendem("run", case, "--out", out, "--threads", "1", "--quiet", ranks=ranks)
+    check(r.returncode == 0, f"{ranks} ranks: exit {r.returncode}: {r.stderr[-600:]}")
+    if r.returncode != 0:
+        continue
+    check(sorted(os.listdir(out)) == sorted(os.listdir(one)), f"{ranks} ranks: files {sorted(os.listdir(out))}")
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    check(summary["status"] == "finished" and summary["ranks"] == ranks and summary["particles"] == 1500,
+          f"{ranks} ranks: summary {summary['status']}, {summary.get('ranks')} ranks")
+    # One progress line, one report: rank 0 alone writes.
+    check(r.stdout.count("outputs in") == 1, f"{ranks} ranks: the closing lines {r.stdout.count('outputs in')} times")
+    same_run(one, out, f"{ranks} ranks")
+
+# Stopped at 2 ranks, resumed at 1 and at 3: each the same run.
+stopped = os.path.join(work, "stopped")
+r = blendem("run", case, "--out", stopped, "--threads", "1", "--quiet", "--stop-at-step", "700", ranks=2)
+check(os.path.exists(os.path.join(stopped, "checkpoint.bin")) and
+      json.load(open(os.path.join(stopped, "summary.json")))["status"] == "interrupted",
+      f"stopped at 2 ranks: no checkpoint ({r.stderr[-300:]})")
+for ranks in (None, 3):
+    again = os.path.join(work, f"resumed{ranks or 1}")
+    shutil.copytree(stopped, again)
+    os.remove(os.path.join(again, ".blendem.lock")) if os.path.exists(os.path.join(again, ".blendem.lock")) else None
+    r = blendem("run", "--resume", again, "--threads", "1", "--quiet", ranks=ranks)
+    check(r.returncode == 0, f"resumed at {ranks or 1} rank(s): exit {r.returncode}: {r.stderr[-400:]}")
+    if r.returncode == 0:
+        same_run(one, again, f"stopped at 2 ranks, resumed at {ranks or 1}")
+
+# SIGTERM to the job (as Slurm sends it): rank 0 checkpoints, and the run resumes.
+long_case = os.path.join(work, "long.toml")
+with open(long_case, "w") as f:
+    f.write(tiny_paddle_case(5.0, 0.5))
+term = os.path.join(work, "term")
+job = subprocess.Popen(["mpirun", "-np", "2", exe, "run", long_case, "--out", term, "--threads", "1", "--quiet"],
+                       env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+deadline = time.time() + 60
+while time.time() < deadline and not os.path.exists(os.path.join(term, "snapshots", "snapshot_000000000.bin")):
+    time.sleep(0.2)
+time.sleep(1)
+job.send_signal(signal.SIGTERM)
+_, err = job.communicate(timeout=120)
+summary = json.load(open(os.path.join(term, "summary.json"))) if os.path.exists(os.path.join(term, "summary.json")) else {}
+check(summary.get("status") == "interrupted" and os.path.exists(os.path.join(term, "checkpoint.bin")),
+      f"SIGTERM to the job: summary {summary.get('status')}, {err[-300:]}")
+check("stopped by signal 15" in err and "checkpoint written" in err, f"SIGTERM: the log says {err[-300:]}")
+
+# Only `run` takes ranks; bad input still one line from rank 0.
+r = blendem("bench", "-n", "1000", "-s", "1", ranks=2)
+lines = [l for l in r.stderr.splitlines() if l.startswith("blendem: error")]
+check(r.returncode != 0 and len(lines) == 2 and "runs as one process" in lines[0],
+      f"bench under mpirun: exit {r.returncode}, {lines}")  # each rank says it, before any MPI
+r = blendem("run", os.path.join(work, "missing.toml"), "--out", os.path.join(work, "none"), ranks=2)
+lines = [l for l in r.stderr.splitlines() if l.startswith("blendem: error")]
+check(r.returncode != 0 and len(lines) == 1 and "missing.toml" in lines[0] and not os.path.exists(os.path.join(work, "none")),
+      f"a missing case under mpirun: exit {r.returncode}, {lines}")
+
+check.finish("mpi run: 1–4 ranks the same files and series as one process; stop at 2, resume at 1 and 3; SIGTERM checkpoints")
