@@ -4,7 +4,8 @@ process, the series and indices to the bar of ARCHITECTURE.md ("Across MPI
 ranks"): every row's kinetic energy within 1e-6 of one process's, the contacts
 counted alike, the loads within 1e-4 of their column's largest, the Lacey
 indices within 1e-9; stopped at 2 ranks and resumed at 1 and at 3, the same;
-SIGTERM to the job checkpoints; bench and study launched as ranks refuse in one line.
+for a fixed rank count bitwise the same on 1 and 2 threads; SIGTERM to the
+job checkpoints; bench and study launched as ranks refuse in one line.
 
 usage: mpi_run.py BLENDEM_EXE WORK_DIR
 """
@@ -88,6 +89,14 @@ for ranks in (1, 2, 3, 4):
     # One progress line, one report: rank 0 alone writes.
     check(r.stdout.count("outputs in") == 1, f"{ranks} ranks: the closing lines {r.stdout.count('outputs in')} times")
     same_run(one, out, f"{ranks} ranks")
+
+# For a fixed rank count, bitwise the same on any thread count.
+threads2 = os.path.join(work, "ranks2_threads2")
+r = blendem("run", case, "--out", threads2, "--threads", "2", "--quiet", ranks=2)
+check(r.returncode == 0, f"2 ranks × 2 threads: exit {r.returncode}: {r.stderr[-300:]}")
+for name in ("series.csv", "mixing.csv", "surface.csv"):
+    same = r.returncode == 0 and open(os.path.join(threads2, name)).read() == open(os.path.join(work, "ranks2", name)).read()
+    check(same, f"2 ranks: {name} differs between 1 and 2 threads a rank")
 
 # Stopped at 2 ranks, resumed at 1 and at 3: each the same run.
 stopped = os.path.join(work, "stopped")

@@ -99,7 +99,7 @@ class MpiRunStepper final : public RunStepper {
     }
     tell(kAdvance, steps);
     advance_part(model, *part_, steps);  // a guard's StepFault goes to the run loop, as in one process
-    State whole = gather_across(*part_);
+    State whole = *gather_on_root(*part_);
     state.particles = std::move(whole.particles);
     state.neighbors = std::move(whole.neighbors);
     state.loads = std::move(whole.loads);
@@ -148,7 +148,7 @@ int serve(const RunOptions& options) {
       if (command == kStart) part = start_part(*model, nullptr);
       if (command == kAdvance) {
         advance_part(*model, *part, steps);
-        gather_across(*part);
+        gather_on_root(*part);
       }
     } catch (const StepFault&) {
       // Rank 0 has it too, and reports it.

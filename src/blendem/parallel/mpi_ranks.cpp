@@ -135,7 +135,9 @@ void exchange_ghosts(MpiPart& part) {
     }
 }
 
-std::vector<PartRecords> all_records(MpiPart& part) {
+// Every rank's records, on every rank (`root` < 0) or on `root` alone (the
+// others get none back).
+std::vector<PartRecords> gather_records(MpiPart& part, int root) {
   const std::vector<char> mine = bytes_of(records_of(part.mine.state));
   const int ranks = part.size;
   long long size = static_cast<long long>(mine.size());
@@ -144,18 +146,28 @@ std::vector<PartRecords> all_records(MpiPart& part) {
   std::vector<int> counts(ranks), offsets(ranks);
   long long total = 0;
   for (int q = 0; q < ranks; ++q) {
-    if (total + sizes[q] > 0x7FFFFFFF) throw std::runtime_error("MPI: the parts exceed 2 GB (a rebuild's all-gather)");
+    if (total + sizes[q] > 0x7FFFFFFF) throw std::runtime_error("MPI: the parts exceed 2 GB (a gather of the state)");
     offsets[q] = static_cast<int>(total);
     counts[q] = static_cast<int>(sizes[q]);
     total += sizes[q];
   }
-  std::vector<char> all(static_cast<std::size_t>(total));
-  check(MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, all.data(), counts.data(), offsets.data(),
-                       MPI_BYTE, part.comm),
-        "gathering the parts");
-  part.bytes_sent += mine.size() * static_cast<std::uint64_t>(ranks - 1);
+  const bool here = root < 0 || root == part.rank;
+  std::vector<char> all(here ? static_cast<std::size_t>(total) : 0);
+  if (root < 0) {
+    check(MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, all.data(), counts.data(),
+                         offsets.data(), MPI_BYTE, part.comm),
+          "gathering the parts");
+    part.bytes_sent += mine.size() * static_cast<std::uint64_t>(ranks - 1);
+  } else {
+    check(MPI_Gatherv(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, all.data(), counts.data(), offsets.data(),
+                      MPI_BYTE, root, part.comm),
+          "gathering the parts");
+    if (part.rank != root) part.bytes_sent += mine.size();
+  }
   std::vector<PartRecords> parts;
-  for (int q = 0; q < ranks; ++q) parts.push_back(records_from(all.data() + offsets[q], all.data() + offsets[q] + counts[q]));
+  if (here)
+    for (int q = 0; q < ranks; ++q)
+      parts.push_back(records_from(all.data() + offsets[q], all.data() + offsets[q] + counts[q]));
   return parts;
 }
 
@@ -184,7 +196,7 @@ RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSet
   exchange_ghosts(part);
   check(MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, part.comm), "the largest displacement");
   if (moved > kRebuildDisplacementFraction * model.neighbor.skin) {
-    std::vector<PartRecords> parts = all_records(part);
+    std::vector<PartRecords> parts = gather_records(part, -1);
     std::vector<std::uint32_t> was;  // by id, the rank that owned it
     for (std::uint32_t q = 0; q < parts.size(); ++q)
       for (const BeadRecord& b : parts[q].beads) {
@@ -220,6 +232,12 @@ RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSet
   return outcome;
 }
 
-State gather_across(MpiPart& part) { return whole_of(all_records(part)); }
+State gather_across(MpiPart& part) { return whole_of(gather_records(part, -1)); }
+
+std::optional<State> gather_on_root(MpiPart& part) {
+  std::vector<PartRecords> parts = gather_records(part, 0);
+  if (parts.empty()) return std::nullopt;
+  return whole_of(parts);
+}
 
 }  // namespace blendem

@@ -15,6 +15,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "blendem/parallel/split_state.hpp"
@@ -48,5 +49,7 @@ RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSet
 
 // The whole state on every rank (collective): whole_of over every rank's records.
 State gather_across(MpiPart& part);
+// The same on rank 0 alone (collective; the others get nothing): the outputs'.
+std::optional<State> gather_on_root(MpiPart& part);
 
 }  // namespace blendem
