@@ -213,18 +213,18 @@ int main(int argc, char** argv) {
   std::string variable;
   if (const int ranks = launched_ranks(variable); (*run_cmd || *bench_cmd || *study_cmd) && ranks > 1) {
 #ifdef BLENDEM_WITH_MPI
-    if (*run_cmd) {
+    if (*run_cmd || *bench_cmd) {
       try {
-        return run_across_ranks(run);
+        return *run_cmd ? run_across_ranks(run) : bench_across_ranks(bench);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "blendem: error: %s\n", e.what());
         return kExitFailure;
       }
     }
     std::fprintf(stderr,
-                 "blendem: error: launched as %d MPI ranks (%s): `blendem %s` runs as one process (only `run` takes "
-                 "ranks); run it without mpirun, its threads on the cores (--threads)\n",
-                 ranks, variable.c_str(), *bench_cmd ? "bench" : "study");
+                 "blendem: error: launched as %d MPI ranks (%s): `blendem study` runs as one process (its cases "
+                 "run across ranks with `mpirun -np N blendem run`); run it without mpirun\n",
+                 ranks, variable.c_str());
 #else
     std::fprintf(stderr,
                  "blendem: error: launched as %d MPI ranks (%s), but this blendem was built without MPI: install "

@@ -14,4 +14,8 @@ namespace blendem {
 // (rank 0's; the other ranks 0, or 2 where the case could not be read there either).
 int run_across_ranks(const RunOptions& options);
 
+// `mpirun -np N blendem bench` (app/mpi_bench.cpp): the built-in bed or mixer
+// across the ranks, with each rank's beads, ghosts, bytes sent and time in MPI.
+int bench_across_ranks(const BenchOptions& options);
+
 }  // namespace blendem

@@ -1,6 +1,7 @@
 #include "blendem/parallel/mpi_ranks.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,13 @@ namespace {
 
 static_assert(std::is_trivially_copyable_v<BeadRecord> && std::is_trivially_copyable_v<PairRecord> &&
               std::is_trivially_copyable_v<PartHeader> && std::is_trivially_copyable_v<BodyLoad>);
+
+// Adds the wall time of its scope to a counter.
+struct Timed {
+  double& seconds;
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  ~Timed() { seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+};
 
 void check(int code, const char* what) {
   if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
@@ -98,6 +106,7 @@ void index_sends(MpiPart& part) {
 
 // Each ghost's position, velocity and spin from its owner.
 void exchange_ghosts(MpiPart& part) {
+  Timed timed{part.comm_seconds};
   ParticleStore& p = part.mine.state.particles;
   const int ranks = part.size;
   std::vector<std::vector<Vec3>> out(ranks), in(ranks);
@@ -138,6 +147,7 @@ void exchange_ghosts(MpiPart& part) {
 // Every rank's records, on every rank (`root` < 0) or on `root` alone (the
 // others get none back).
 std::vector<PartRecords> gather_records(MpiPart& part, int root) {
+  Timed timed{part.comm_seconds};
   const std::vector<char> mine = bytes_of(records_of(part.mine.state));
   const int ranks = part.size;
   long long size = static_cast<long long>(mine.size());
@@ -194,9 +204,14 @@ RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSet
   const double moved_here = open_step(model, part.mine.state);
   double moved = part.mine.state.particles.owned() > 0 ? moved_here : 0;  // an empty rank has no list: ∞
   exchange_ghosts(part);
-  check(MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, part.comm), "the largest displacement");
+  {
+    Timed timed{part.comm_seconds};
+    check(MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, part.comm), "the largest displacement");
+  }
   if (moved > kRebuildDisplacementFraction * model.neighbor.skin) {
     std::vector<PartRecords> parts = gather_records(part, -1);
+    Timed resplit{part.resplit_seconds};
+    ++part.rebuilds;
     std::vector<std::uint32_t> was;  // by id, the rank that owned it
     for (std::uint32_t q = 0; q < parts.size(); ++q)
       for (const BeadRecord& b : parts[q].beads) {
@@ -226,7 +241,10 @@ RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSet
     fault = 1;
     what = e.what();
   }
-  check(MPI_Allreduce(MPI_IN_PLACE, &fault, 1, MPI_INT, MPI_MAX, part.comm), "the guards");
+  {
+    Timed timed{part.comm_seconds};
+    check(MPI_Allreduce(MPI_IN_PLACE, &fault, 1, MPI_INT, MPI_MAX, part.comm), "the guards");
+  }
   if (fault) throw StepFault(what.empty() ? "a guard tripped on another rank" : what);
   if (outcome.rebuilt) index_sends(part);
   return outcome;

@@ -34,6 +34,10 @@ struct MpiPart {
   // From each rank: the local indices of the ghosts it fills, in its order.
   std::vector<std::vector<std::uint32_t>> receive_slots;
   std::uint64_t bytes_sent = 0;  // since the split: the ghosts' motion and the rebuilds' parts
+  // s since the split: in MPI's calls (waiting on the others included), and
+  // putting the whole together and splitting it again at the rebuilds.
+  double comm_seconds = 0, resplit_seconds = 0;
+  std::uint64_t rebuilds = 0;
 };
 
 // Every rank holds the same `whole` (the fill is the same everywhere); each
