@@ -5,7 +5,7 @@ ranks"): every row's kinetic energy within 1e-6 of one process's, the contacts
 counted alike, the loads within 1e-4 of their column's largest, the Lacey
 indices within 1e-9; stopped at 2 ranks and resumed at 1 and at 3, the same;
 for a fixed rank count bitwise the same on 1 and 2 threads; SIGTERM to the
-job checkpoints; bench and study launched as ranks refuse in one line.
+job checkpoints; bench runs across the ranks; study refuses in one line.
 
 usage: mpi_run.py BLENDEM_EXE WORK_DIR
 """
@@ -131,11 +131,22 @@ check(summary.get("status") == "interrupted" and os.path.exists(os.path.join(ter
       f"SIGTERM to the job: summary {summary.get('status')}, {err[-300:]}")
 check("stopped by signal 15" in err and "checkpoint written" in err, f"SIGTERM: the log says {err[-300:]}")
 
-# Only `run` takes ranks; bad input still one line from rank 0.
-r = blendem("bench", "-n", "1000", "-s", "1", ranks=2)
+# bench across ranks: each rank's beads, ghosts, bytes and MPI time; study refuses.
+bench_json = os.path.join(work, "bench.json")
+r = blendem("bench", "-n", "2000", "-s", "30", "-t", "1", "--cache", os.path.join(work, "cache"), "--json", bench_json,
+            ranks=2)
+check(r.returncode == 0 and "2 ranks × 1 threads" in r.stdout and r.stdout.count("    rank ") == 2,
+      f"bench under mpirun: exit {r.returncode}, {r.stdout[-400:]} {r.stderr[-300:]}")
+if r.returncode == 0:
+    b = json.load(open(bench_json))
+    ranks_seen = b["per_rank"]
+    check(b["ranks"] == 2 and len(ranks_seen) == 2 and sum(x["beads"] for x in ranks_seen) == b["particles"] and
+          all(x["ghosts"] > 0 and x["bytes_sent_per_step"] > 0 for x in ranks_seen),
+          f"bench under mpirun: the JSON {b}")
+r = blendem("study", case, ranks=2)
 lines = [l for l in r.stderr.splitlines() if l.startswith("blendem: error")]
 check(r.returncode != 0 and len(lines) == 2 and "runs as one process" in lines[0],
-      f"bench under mpirun: exit {r.returncode}, {lines}")  # each rank says it, before any MPI
+      f"study under mpirun: exit {r.returncode}, {lines}")  # each rank says it, before any MPI
 r = blendem("run", os.path.join(work, "missing.toml"), "--out", os.path.join(work, "none"), ranks=2)
 lines = [l for l in r.stderr.splitlines() if l.startswith("blendem: error")]
 check(r.returncode != 0 and len(lines) == 1 and "missing.toml" in lines[0] and not os.path.exists(os.path.join(work, "none")),

@@ -142,6 +142,9 @@ struct StepWorkspace {
   std::uint64_t overlap_excursions = 0, longest_overlap_excursion = 0;
 
   PhaseTimers timers;  // s a phase, since the workspace was made
+  // The next rebuild takes its springs from spring_carry as it is (adopt:
+  // a rank's part whose springs were put there), not from the list.
+  bool springs_carried = false;
 };
 
 // The state: what a checkpoint holds (io/checkpoint.cpp), and with the model

@@ -47,8 +47,9 @@ void keep_neighbors(const Model& model, State& state, double moved, bool forces_
   StepWorkspace& w = state.work;
   const RebuildOutcome rebuilt = maintain_neighbors(state.particles, w.grid, state.neighbors, w.spring_carry,
                                                     model.neighbor.skin, model.neighbor.resort_every,
-                                                    state.rebuilds, moved, forces_follow);
+                                                    state.rebuilds, moved, forces_follow, w.springs_carried);
   if (!rebuilt.rebuilt) return;
+  w.springs_carried = false;
   state.particles.compact_wall_sets();
   if (model.neighbor.wall_cull) measure_cull_budget(model, state);
 }
@@ -169,8 +170,9 @@ void initialize(const Model& model, State& state) {
   state.work.initialized = true;
 }
 
-void adopt(const Model& model, State& state) {
+void adopt(const Model& model, State& state, bool springs_in_carry) {
   prepare(model, state, true);
+  state.work.springs_carried = springs_in_carry;
   if (state.loads.size() != model.bodies.size()) state.loads.assign(model.bodies.size(), BodyLoad{});
   state.neighbors.built_at.clear();  // the next close_step rebuilds
   state.work.initialized = true;

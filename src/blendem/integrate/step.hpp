@@ -42,7 +42,9 @@ void close_step(const Model& model, State& state, double moved);
 // Sets up the workspace of a state whose beads and springs were put
 // together elsewhere (a rank's part of a split state, parallel/), keeping
 // its histories as they are; the list is rebuilt by the next close_step.
-void adopt(const Model& model, State& state);
+// `springs_in_carry`: its springs are in state.work.spring_carry (by its
+// beads' indices, each pair once from its lower index), not in its list.
+void adopt(const Model& model, State& state, bool springs_in_carry = false);
 
 // Rebuilds the neighbor list now, carrying its springs over, with what depends
 // on it (the walls' cull budgets). `bench` uses it so that the spring carry has

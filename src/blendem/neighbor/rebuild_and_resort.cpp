@@ -4,7 +4,7 @@ namespace blendem {
 
 RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, SpringCarry& carry,
                                   double skin, unsigned resort_every, std::uint64_t& rebuild_count, double moved,
-                                  bool forces_follow) {
+                                  bool forces_follow, bool carried) {
   RebuildOutcome outcome;
   if (moved <= kRebuildDisplacementFraction * skin && list.built_at.size() == particles.size()) return outcome;
   outcome.rebuilt = true;
@@ -27,7 +27,7 @@ RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, Neig
     grid.assign(particles.position);
     outcome.resorted = true;
   }
-  collect_springs(list, carry);
+  if (!carried) collect_springs(list, carry);
   build_neighbor_list(grid, particles.position, particles.radius, skin, old_index, carry, list, forces_follow);
   ++rebuild_count;
   return outcome;

@@ -28,8 +28,10 @@ struct RebuildOutcome {
 // particles; INFINITY forces a rebuild). `rebuild_count` counts the rebuilds
 // so far and decides the re-sorts. `forces_follow`: the forces are evaluated
 // next at these positions (build_neighbor_list's touching_only).
+// `carried`: `carry` already holds the springs, by the particles' present
+// indices (a rank's part put together elsewhere, parallel/), and `list` none.
 RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, NeighborList& list, SpringCarry& carry,
                                   double skin, unsigned resort_every, std::uint64_t& rebuild_count, double moved,
-                                  bool forces_follow = false);
+                                  bool forces_follow = false, bool carried = false);
 
 }  // namespace blendem

@@ -38,6 +38,14 @@ struct MpiPart {
   // putting the whole together and splitting it again at the rebuilds.
   double comm_seconds = 0, resplit_seconds = 0;
   std::uint64_t rebuilds = 0;
+  // A rebuild's scratch, kept so that no rebuild faults its arrays in afresh.
+  struct Scratch {
+    SpringCarry carry;
+    std::vector<PairRecord> springs;
+    std::vector<LocalPair> pairs;
+    std::vector<std::int32_t> destination;
+    std::vector<std::uint32_t> local;
+  } scratch;
 };
 
 // Every rank holds the same `whole` (the fill is the same everywhere); each

@@ -26,17 +26,17 @@ void copy_bead(const ParticleStore& src, std::size_t from, ParticleStore& dst, s
   dst.torque[to] = src.torque[from];
 }
 
-// A pair's springs, from row's side (row < partner).
-struct PairSprings {
-  std::uint32_t row, partner;
-  Vec3 spring, rolling;
-};
+using PairSprings = LocalPair;
 
-// `pairs` laid into `list` as its rows (a list of the live pairs alone; the
-// next rebuild carries them into a full one).
 void lay_pairs(std::vector<PairSprings>& pairs, std::size_t n, unsigned width, NeighborList& list) {
+  lay_local_pairs(pairs, n, width, list);
+}
+
+}  // namespace
+
+void lay_local_pairs(std::vector<LocalPair>& pairs, std::size_t n, unsigned width, NeighborList& list) {
   std::sort(pairs.begin(), pairs.end(),
-            [](const PairSprings& a, const PairSprings& b) { return a.row != b.row ? a.row < b.row : a.partner < b.partner; });
+            [](const LocalPair& a, const LocalPair& b) { return a.row != b.row ? a.row < b.row : a.partner < b.partner; });
   std::vector<std::uint32_t> offsets(n + 1, 0), partner(pairs.size());
   std::vector<Vec3> spring(pairs.size()), rolling;
   const bool with_rolling = width == kRollingHistory;
@@ -52,6 +52,8 @@ void lay_pairs(std::vector<PairSprings>& pairs, std::size_t n, unsigned width, N
   list.history_width = width;
   set_rows(offsets, partner, spring, list, {}, rolling);
 }
+
+namespace {
 
 // The pairs of `carry` (collected from a list of `n` beads), each with its two beads' indices.
 template <class F>
@@ -88,6 +90,15 @@ std::uint64_t owned_contacts(const State& part) {
 }
 
 }  // namespace
+
+void live_pairs(const State& part, SpringCarry& scratch, std::vector<PairRecord>& out) {
+  const ParticleStore& p = part.particles;
+  collect_springs(part.neighbors, scratch);
+  out.clear();
+  for_each_carried(scratch, [&](std::uint32_t li, std::uint32_t lj, Vec3 spring, Vec3 rolling) {
+    out.push_back({p.id[li], p.id[lj], spring, rolling});
+  });
+}
 
 double halo_of(const Model& model, const ParticleStore& particles) {
   double largest = 0;

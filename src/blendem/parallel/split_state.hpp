@@ -83,6 +83,19 @@ PartRecords records_of(const State& part);
 // initialized. Throws std::logic_error when a bead comes twice.
 State whole_of(const std::vector<PartRecords>& parts);
 
+// Every live spring of a part's list into `out`, by ids, from its row's side
+// (ghosts' pairs too); `scratch` the carry they are collected through.
+void live_pairs(const State& part, SpringCarry& scratch, std::vector<PairRecord>& out);
+
+// Pairs by local index (row < partner) with their springs from the row's
+// side, laid into `list` as its rows: a list of the live pairs alone, which
+// the next rebuild carries into a full one. Sorts `pairs`.
+struct LocalPair {
+  std::uint32_t row = 0, partner = 0;
+  Vec3 spring, rolling;
+};
+void lay_local_pairs(std::vector<LocalPair>& pairs, std::size_t beads, unsigned history_width, NeighborList& list);
+
 // Every rank's owned beads back in one State: whole_of(records_of(each)).
 State gather_state(const SplitState& split);
 
