@@ -80,7 +80,7 @@ int bench_ranks(const BenchOptions& options, int rank, int ranks) {
   std::printf("  particle-steps/s      %.4g\n", rate);
   std::printf("  s per step            %.4g\n", wall / options.steps);
   std::printf("  imbalance             %.3f (the most beads a rank over the mean)\n", most / (n / ranks));
-  std::printf("  list rebuilds         %llu (each: the whole state to every rank, cut and split again)\n",
+  std::printf("  list rebuilds         %llu (each: beads to the ranks whose boxes they entered, the ghosts afresh)\n",
               static_cast<unsigned long long>(part.rebuilds));
   std::printf("  per rank: beads, ghosts, bytes sent a step, s a step in MPI (waits included), s a step re-splitting\n");
   nlohmann::json out = {{"version", kVersion},     {"particles", n},          {"steps", options.steps},

@@ -367,22 +367,22 @@ void rebuild_locally(const Model& model, MpiPart& part) {
   };
   for (const PairRecord& q : arrived_pairs) add(q, false);
   for (const PairRecord& q : x.springs) add(q, true);
-  std::sort(x.pairs.begin(), x.pairs.end(), [](const LocalPair& a, const LocalPair& b) {
-    return a.row != b.row ? a.row < b.row : a.partner < b.partner;
-  });
+  // Row by row (a counting sort: within a row the carry is searched, in any order).
   SpringCarry& carry = st.work.spring_carry;
   const bool with_rolling = st.neighbors.history_width == kRollingHistory;
   carry.offsets.assign(n + 1, 0);
+  for (const LocalPair& q : x.pairs) ++carry.offsets[q.row + 1];
+  for (std::size_t i = 0; i < n; ++i) carry.offsets[i + 1] += carry.offsets[i];
   carry.partner.resize(x.pairs.size());
   carry.spring.resize(x.pairs.size());
   carry.rolling.resize(with_rolling ? x.pairs.size() : 0);
-  for (std::size_t k = 0; k < x.pairs.size(); ++k) {
-    ++carry.offsets[x.pairs[k].row + 1];
-    carry.partner[k] = x.pairs[k].partner;
-    carry.spring[k] = x.pairs[k].spring;
-    if (with_rolling) carry.rolling[k] = x.pairs[k].rolling;
+  x.local.assign(carry.offsets.begin(), carry.offsets.end() - 1);  // each row's next place
+  for (const LocalPair& q : x.pairs) {
+    const std::uint32_t at = x.local[q.row]++;
+    carry.partner[at] = q.partner;
+    carry.spring[at] = q.spring;
+    if (with_rolling) carry.rolling[at] = q.rolling;
   }
-  for (std::size_t i = 0; i < n; ++i) carry.offsets[i + 1] += carry.offsets[i];
   part.mine.ghost_rank = ghost_from;
   part.mine.ghost_index.clear();  // the ghosts come by their owners' send lists
   part.receive_slots.assign(ranks, {});
