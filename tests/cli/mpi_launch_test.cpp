@@ -1,8 +1,8 @@
 // Launched as several MPI ranks (mpirun -np N, srun with an MPI plugin), a
-// blendem built without MPI refuses `run` at once in one line (each copy would
-// run the whole case into the same folder), writing nothing, and says how to
-// build with MPI; `bench` and `study` are refused by any build; as one rank
-// each runs. (With MPI, `run` across ranks: tests/mpi/mpi_run.py, under a real mpirun.)
+// blendem built without MPI refuses `run` and `bench` at once in one line
+// (each copy would run the whole case into the same folder), writing
+// nothing, and says how to build with MPI; `study` is refused by any build;
+// as one rank each runs. (With MPI, `run` across ranks: tests/mpi/mpi_run.py, under a real mpirun.)
 #include <cstdlib>
 
 #include "bad_case_fixture.hpp"
@@ -35,7 +35,10 @@ TEST_F(BadCase, SeveralMpiRanksAreRefusedBeforeAnythingIsWritten) {
   }
   {
     const LauncherVariable ranks("PMI_SIZE", "3");
+#ifndef BLENDEM_WITH_MPI
     expect_one_line_error(run("bench -n 1000 -s 1"), "launched as 3 MPI ranks (PMI_SIZE=3)");
+#endif
+    expect_one_line_error(run("study " + file.string()), "launched as 3 MPI ranks (PMI_SIZE=3)");
   }
   {  // One rank is a plain run.
     const LauncherVariable ranks("OMPI_COMM_WORLD_SIZE", "1");

@@ -195,6 +195,29 @@ time_limit = "10 min"
     check(r.returncode == 0 and "nothing to submit" in r.stdout, f"a finished study submits nothing: {r.stdout}")
     print(f"report job {report_job}")
 
+    # A case across two MPI ranks as one job (mpirun in the job script), where this build has MPI.
+    if "with MPI" in subprocess.run([exe, "--version"], capture_output=True, text=True).stdout:
+        ranks_file = os.path.join(work, "ranks.toml")
+        with open(os.path.join(work, "ranks_base.toml"), "w") as f:
+            f.write(tiny_paddle_case(0.05, 0.025).replace('name = "tiny"', 'name = "tiny2"'))
+        with open(ranks_file, "w") as f:
+            f.write('name = "slurm_ranks"\nthreads = 1\ncases = ["ranks_base.toml"]\n[slurm]\nranks = 2\n')
+        ranks_out = os.path.join(work, "ranks_out")
+        root_ok = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
+        r = subprocess.run([exe, "study", ranks_file, "--out", ranks_out, "--scheduler", "slurm"],
+                           env=dict(env, **root_ok), capture_output=True, text=True)
+        check(r.returncode == 0, f"the study of 2 ranks a case is submitted: {r.returncode} {r.stderr.strip()}")
+        script = open(os.path.join(ranks_out, "slurm", "tiny2.sh")).read() if os.path.exists(
+            os.path.join(ranks_out, "slurm", "tiny2.sh")) else ""
+        check("#SBATCH --ntasks=2" in script and "exec mpirun -np 2 " in script, f"its job script: {script}")
+        wait_for("the job of 2 ranks ends", lambda: not squeue_ids(), 180)
+        summary = os.path.join(ranks_out, "tiny2", "summary.json")
+        got = json.load(open(summary)) if os.path.exists(summary) else {}
+        check(got.get("status") == "finished" and got.get("ranks") == 2,
+              f"the case ran across 2 ranks under Slurm: {got.get('status')}, {got.get('ranks')} ranks; "
+              + (open(os.path.join(ranks_out, "logs", "tiny2.log"), errors="replace").read()[-1500:]
+                 if os.path.exists(os.path.join(ranks_out, "logs", "tiny2.log")) else ""))
+
     # sbatch not on PATH: one line naming it, exit 2, the record unchanged.
     before = open(os.path.join(out, "slurm", "jobs.json")).read()
     shutil.rmtree(os.path.join(out, cases[0]))

@@ -38,7 +38,11 @@ int main(int argc, char** argv) {
       "3 interrupted by SIGINT/SIGTERM after writing a checkpoint (continue with `blendem run --resume DIR`).\n"
       "Start with:  blendem check cases/default.toml   then   blendem run cases/default.toml --out out/",
       "blendem"};
-  app.set_version_flag("--version", std::string("blendem ") + kVersion);
+#ifdef BLENDEM_WITH_MPI
+  app.set_version_flag("--version", std::string("blendem ") + kVersion + " (with MPI: mpirun -np N blendem run)");
+#else
+  app.set_version_flag("--version", std::string("blendem ") + kVersion + " (without MPI)");
+#endif
   app.require_subcommand(1);
 
   RunOptions run;

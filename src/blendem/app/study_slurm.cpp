@@ -152,7 +152,10 @@ std::string case_script(const StudyPlan& plan, const StudyJob& job, int threads,
   std::ostringstream s;
   s << "#!/bin/sh\n";
   s << "#SBATCH --job-name=" << plan.name << "." << job.name << "\n";
-  s << "#SBATCH --nodes=1\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=" << threads << "\n";
+  const int ranks = plan.slurm.ranks;
+  // Ranks may spread over nodes; one process stays on one.
+  if (ranks == 1) s << "#SBATCH --nodes=1\n";
+  s << "#SBATCH --ntasks=" << ranks << "\n#SBATCH --cpus-per-task=" << threads << "\n";
   if (plan.slurm.time_limit > 0) s << "#SBATCH --time=" << slurm_time(plan.slurm.time_limit) << "\n";
   // SIGTERM two minutes before the limit (Slurm's own at the limit comes with
   // only KillWait to spare): the run checkpoints and exits 3.
@@ -162,7 +165,10 @@ std::string case_script(const StudyPlan& plan, const StudyJob& job, int threads,
   // A requeued job would start the case afresh: a resubmission resumes it instead.
   s << "#SBATCH --no-requeue\n";
   s << "# Written by `blendem study --scheduler slurm`; submit the study again to resume a stopped case.\n";
-  s << "exec " << sh_word(self_exe()) << " run ";
+  // Across ranks, Open MPI's mpirun starts them in the job's allocation (and
+  // passes the job's SIGTERM on to them: rank 0 checkpoints).
+  s << "exec " << (ranks > 1 ? "mpirun -np " + std::to_string(ranks) + " " : std::string()) << sh_word(self_exe())
+    << " run ";
   // Absolute paths: a job may start in another folder than the submission's.
   const std::string dir = fs::absolute(job.out).string();
   if (job.action == StudyJob::Action::resume)

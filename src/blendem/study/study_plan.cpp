@@ -188,9 +188,12 @@ StudyPlan read_study(const std::string& file) {
   if (auto slurm = root.subtable("slurm")) {
     if (auto limit = slurm->optional_quantity("time_limit", dim::time, positive())) plan.slurm.time_limit = *limit;
     plan.slurm.partition = slurm->text("partition", "");
-    // One process a case: a case across ranks (MPI) is not built yet.
-    if (slurm->integer("ranks", 1, 1, 1 << 20) != 1)
-      slurm->fail("ranks", "this build runs each case as one process (threads = cores of one node); give ranks = 1");
+    plan.slurm.ranks = slurm->integer("ranks", 1, 1, 1 << 20);
+#ifndef BLENDEM_WITH_MPI
+    if (plan.slurm.ranks != 1)
+      slurm->fail("ranks", "this blendem was built without MPI, each case one process: give ranks = 1, or install "
+                           "libopenmpi-dev and build again");
+#endif
     if (slurm->has("sbatch_options")) {
       slurm->accept("sbatch_options");
       const toml::array* list = root_table["slurm"]["sbatch_options"].as_array();

@@ -15,8 +15,9 @@ struct StudyCase {
 };
 
 // What each case's job asks of a Slurm cluster (`[slurm]`; `blendem study
-// --scheduler slurm`): one process per case, `threads` cores for it.
+// --scheduler slurm`): `ranks` processes per case (mpirun), `threads` cores each.
 struct SlurmSettings {
+  int ranks = 1;          // MPI ranks of each case's job (more than 1: a build with MPI)
   double time_limit = 0;  // s, each job's; 0: the partition's default
   std::string partition;  // empty: the cluster's default
   std::vector<std::string> sbatch_options;  // passed to sbatch as they are (e.g. "--account=proj")
