@@ -107,7 +107,6 @@ check(os.path.exists(os.path.join(stopped, "checkpoint.bin")) and
 for ranks in (None, 3):
     again = os.path.join(work, f"resumed{ranks or 1}")
     shutil.copytree(stopped, again)
-    os.remove(os.path.join(again, ".blendem.lock")) if os.path.exists(os.path.join(again, ".blendem.lock")) else None
     r = blendem("run", "--resume", again, "--threads", "1", "--quiet", ranks=ranks)
     check(r.returncode == 0, f"resumed at {ranks or 1} rank(s): exit {r.returncode}: {r.stderr[-400:]}")
     if r.returncode == 0:
@@ -130,6 +129,30 @@ summary = json.load(open(os.path.join(term, "summary.json"))) if os.path.exists(
 check(summary.get("status") == "interrupted" and os.path.exists(os.path.join(term, "checkpoint.bin")),
       f"SIGTERM to the job: summary {summary.get('status')}, {err[-300:]}")
 check("stopped by signal 15" in err and "checkpoint written" in err, f"SIGTERM: the log says {err[-300:]}")
+
+# A rank killed mid-run: mpirun ends the job, naming the rank and its signal;
+# the last checkpoint resumes.
+killed_case = os.path.join(work, "killed.toml")
+with open(killed_case, "w") as f:
+    f.write(tiny_paddle_case(0.4, 0.1).replace("[output]", '[output]\ncheckpoint_interval = "0.5 s"'))
+killed = os.path.join(work, "killed")
+job = subprocess.Popen(["mpirun", "-np", "2", exe, "run", killed_case, "--out", killed, "--threads", "1", "--quiet"],
+                       env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+deadline = time.time() + 60
+while time.time() < deadline and not os.path.exists(os.path.join(killed, "checkpoint.bin")):
+    time.sleep(0.1)
+time.sleep(0.3)
+workers = subprocess.run(["pgrep", "-f", f"{exe} run {killed_case}"], capture_output=True, text=True).stdout.split()
+if len(workers) >= 2:
+    os.kill(int(sorted(workers, key=int)[-1]), signal.SIGKILL)  # the later-started one: rank 1
+_, err = job.communicate(timeout=120)
+check(job.returncode != 0 and "exited on signal 9" in err,
+      f"a killed rank ends the job: exit {job.returncode}, {err[-400:]}")
+check(os.path.exists(os.path.join(killed, "checkpoint.bin")), "a killed rank: the last checkpoint is kept")
+r = blendem("run", "--resume", killed, "--threads", "1", "--quiet", ranks=2)
+summary = json.load(open(os.path.join(killed, "summary.json"))) if os.path.exists(os.path.join(killed, "summary.json")) else {}
+check(r.returncode == 0 and summary.get("status") == "finished",
+      f"the killed run resumes from its checkpoint: exit {r.returncode}, {summary.get('status')}, {r.stderr[-400:]}")
 
 # bench across ranks: each rank's beads, ghosts, bytes and MPI time; study refuses.
 bench_json = os.path.join(work, "bench.json")
