@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """`mpirun -np N blendem run CASE` (a build with MPI): the same files as one
-process, the series and indices to the bar of ARCHITECTURE.md ("Across MPI
+process (the paddle box, and the small mixer of cases/default.toml), the series and indices to the bar of ARCHITECTURE.md ("Across MPI
 ranks"): every row's kinetic energy within 1e-6 of one process's, the contacts
 counted alike, the loads within 1e-4 of their column's largest, the Lacey
 indices within 1e-9; stopped at 2 ranks and resumed at 1 and at 3, the same;
@@ -90,6 +90,25 @@ for ranks in (1, 2, 3, 4):
     check(r.stdout.count("outputs in") == 1, f"{ranks} ranks: the closing lines {r.stdout.count('outputs in')} times")
     same_run(one, out, f"{ranks} ranks")
 
+# The small mixer (cases/default.toml: 10 000 beads in the reference ribbon
+# mixer, its blade an SDF grid), 200 steps: 1 process against 2 and 3 ranks.
+source = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "cases", "default.toml")
+mixer_case = os.path.join(work, "mixer.toml")
+with open(source) as f:
+    text = f.read()
+check('duration = "2 s"' in text, "cases/default.toml still runs 2 s (this test shortens it)")
+with open(mixer_case, "w") as f:
+    f.write(text.replace('duration = "2 s"', 'duration = "0.02 s"'))
+mixer_one = os.path.join(work, "mixer_one")
+r = blendem("run", mixer_case, "--out", mixer_one, "--threads", "1", "--quiet")
+check(r.returncode == 0, f"the small mixer in one process: exit {r.returncode}: {r.stderr[-400:]}")
+for ranks in (2, 3):
+    out = os.path.join(work, f"mixer_ranks{ranks}")
+    r = blendem("run", mixer_case, "--out", out, "--threads", "1", "--quiet", ranks=ranks)
+    check(r.returncode == 0, f"the small mixer on {ranks} ranks: exit {r.returncode}: {r.stderr[-400:]}")
+    if r.returncode == 0:
+        same_run(mixer_one, out, f"the small mixer on {ranks} ranks")
+
 # For a fixed rank count, bitwise the same on any thread count.
 threads2 = os.path.join(work, "ranks2_threads2")
 r = blendem("run", case, "--out", threads2, "--threads", "2", "--quiet", ranks=2)
@@ -174,5 +193,14 @@ r = blendem("run", os.path.join(work, "missing.toml"), "--out", os.path.join(wor
 lines = [l for l in r.stderr.splitlines() if l.startswith("blendem: error")]
 check(r.returncode != 0 and len(lines) == 1 and "missing.toml" in lines[0] and not os.path.exists(os.path.join(work, "none")),
       f"a missing case under mpirun: exit {r.returncode}, {lines}")
+
+# More ranks than beads: one line from rank 0, exit 2, nothing written.
+few = os.path.join(work, "few.toml")
+with open(few, "w") as f:
+    f.write(tiny_paddle_case(0.01, 0.005).replace("count = 1500", "count = 2"))
+r = blendem("run", few, "--out", os.path.join(work, "few"), ranks=3)
+lines = [l for l in r.stderr.splitlines() if l.startswith("blendem: error")]
+check(r.returncode != 0 and len(lines) == 1 and "cannot be split across 3 MPI ranks" in lines[0] and
+      not os.path.exists(os.path.join(work, "few")), f"3 ranks for 2 beads: exit {r.returncode}, {lines}")
 
 check.finish("mpi run: 1–4 ranks the same files and series as one process; stop at 2, resume at 1 and 3; SIGTERM checkpoints")

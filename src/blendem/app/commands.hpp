@@ -17,6 +17,7 @@ struct RunOptions {
   std::string case_file, out_dir, resume_dir;
   int threads = 0;
   bool force = false, quiet = false;
+  int ranks = 1;  // MPI ranks the run is launched as (app/mpi_run.cpp sets it)
   std::uint64_t stop_at_step = 0;  // 0: run to the end
 };
 struct RunStepper;

@@ -165,8 +165,10 @@ int run_across_ranks(const RunOptions& options) {
   int code = kExitOk;
   if (rank == 0) {
     MpiRunStepper stepper;
+    RunOptions with_ranks = options;
+    MPI_Comm_size(MPI_COMM_WORLD, &with_ranks.ranks);
     try {
-      code = run_command(options, &stepper);
+      code = run_command(with_ranks, &stepper);
     } catch (...) {
       tell(kEnd);  // the others are waiting for the next command
       MPI_Finalize();
