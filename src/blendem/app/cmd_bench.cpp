@@ -11,6 +11,7 @@
 
 #include "blendem/analysis/mixing_analysis.hpp"
 #include "blendem/app/commands.hpp"
+#include "blendem/app/json_file.hpp"
 #include "blendem/domain/bisection.hpp"
 #include "blendem/core/core_share.hpp"
 #include "blendem/core/reduce.hpp"
@@ -310,15 +311,7 @@ int bench_command(const BenchOptions& options) {
   std::printf("    %-28s %.4g s\n", "one VTK snapshot of beads", vtk_s);
   out["analysis_seconds"] = analysis_s;
   out["vtk_snapshot_seconds"] = vtk_s;
-  if (!options.json_file.empty()) {
-    std::ofstream f(options.json_file);
-    f << out.dump(2) << "\n";
-    if (!f) {
-      std::fprintf(stderr, "blendem: error: %s: cannot write\n", options.json_file.c_str());
-      return kExitFailure;
-    }
-  }
-  return kExitOk;
+  return options.json_file.empty() ? kExitOk : write_json_file(options.json_file, out);
 }
 
 }  // namespace blendem

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "blendem/app/json_file.hpp"
 #include "blendem/app/mpi_run.hpp"
 #include "blendem/core/version.hpp"
 #include "blendem/io/cache_dir.hpp"
@@ -94,15 +95,7 @@ int bench_ranks(const BenchOptions& options, int rank, int ranks) {
                                {"mpi_seconds_per_step", comm[r]},
                                {"resplit_seconds_per_step", resplit[r]}});
   }
-  if (!options.json_file.empty()) {
-    std::ofstream f(options.json_file);
-    f << out.dump(2) << "\n";
-    if (!f) {
-      std::fprintf(stderr, "blendem: error: %s: cannot write\n", options.json_file.c_str());
-      return kExitFailure;
-    }
-  }
-  return kExitOk;
+  return options.json_file.empty() ? kExitOk : write_json_file(options.json_file, out);
 }
 
 }  // namespace
