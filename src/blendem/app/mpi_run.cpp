@@ -40,39 +40,13 @@ State broadcast_whole(const State* whole) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   std::vector<char> bytes;
-  if (rank == 0) {
-    const PartRecords records = records_of(*whole);
-    bytes.resize(sizeof(PartHeader) + 3 * sizeof(std::uint64_t));
-    std::memcpy(bytes.data(), &records.header, sizeof(PartHeader));
-    const std::uint64_t counts[3] = {records.loads.size(), records.beads.size(), records.pairs.size()};
-    std::memcpy(bytes.data() + sizeof(PartHeader), counts, sizeof counts);
-    auto append = [&](const auto& v) {
-      const std::size_t at = bytes.size();
-      bytes.resize(at + v.size() * sizeof(v[0]));
-      if (!v.empty()) std::memcpy(bytes.data() + at, v.data(), v.size() * sizeof(v[0]));
-    };
-    append(records.loads);
-    append(records.beads);
-    append(records.pairs);
-  }
+  if (rank == 0) bytes = bytes_of(records_of(*whole));
   long long size = static_cast<long long>(bytes.size());
   MPI_Bcast(&size, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
   if (size > 0x7FFFFFFF) throw std::runtime_error("MPI: the state exceeds 2 GB (its broadcast at the start)");
   bytes.resize(static_cast<std::size_t>(size));
   MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
-  PartRecords records;
-  std::uint64_t counts[3];
-  std::memcpy(&records.header, bytes.data(), sizeof(PartHeader));
-  std::memcpy(counts, bytes.data() + sizeof(PartHeader), sizeof counts);
-  const char* at = bytes.data() + sizeof(PartHeader) + sizeof counts;
-  auto take = [&](auto& v, std::uint64_t n) {
-    v.resize(n);
-    if (n) std::memcpy(v.data(), at, n * sizeof(v[0]));
-    at += n * sizeof(v[0]);
-  };
-  take(records.loads, counts[0]);
-  take(records.beads, counts[1]);
-  take(records.pairs, counts[2]);
+  const PartRecords records = records_from(bytes.data(), bytes.data() + bytes.size());
   return whole_of({records});
 }
 
@@ -123,28 +97,27 @@ class MpiRunStepper final : public RunStepper {
   std::optional<MpiPart> part_;
 };
 
-// Ranks 1 and up: the case's model, then what rank 0 asks for.
+// Ranks 1 and up: what rank 0 asks for. The case's model is read at the
+// first step, after rank 0 has read it (and baked and cached its walls'
+// grids, which the others then find in the cache) and filled or resumed.
 int serve(const RunOptions& options) {
-  std::optional<Model> model;
-  try {
-    apply_thread_count(options.threads);
-    if (options.resume_dir.empty()) {
-      model = load_case(options.case_file).model;
-    } else {
-      CaseLoadOptions load;
-      load.mesh_dir = (fs::path(options.resume_dir) / "meshes").string();
-      model = load_case((fs::path(options.resume_dir) / "case.toml").string(), load).model;
-    }
-  } catch (const std::exception&) {
-    // Rank 0 reads the same case and says what is wrong with it.
-  }
   install_stop_handlers();  // a signal to the job is rank 0's to act on; the others carry on until told
+  std::optional<Model> model;
   std::optional<MpiPart> part;
   for (;;) {
     const auto [command, steps] = hear();
-    if (command == kEnd) return model ? kExitOk : kExitBadInput;
-    if (!model) MPI_Abort(MPI_COMM_WORLD, kExitBadInput);
+    if (command == kEnd) return kExitOk;
     try {
+      if (!model) {
+        apply_thread_count(options.threads);
+        if (options.resume_dir.empty()) {
+          model = load_case(options.case_file).model;
+        } else {
+          CaseLoadOptions load;
+          load.mesh_dir = (fs::path(options.resume_dir) / "meshes").string();
+          model = load_case((fs::path(options.resume_dir) / "case.toml").string(), load).model;
+        }
+      }
       if (command == kStart) part = start_part(*model, nullptr);
       if (command == kAdvance) {
         advance_part(*model, *part, steps);
@@ -152,6 +125,11 @@ int serve(const RunOptions& options) {
       }
     } catch (const StepFault&) {
       // Rank 0 has it too, and reports it.
+    } catch (const std::exception& e) {
+      int rank = 0;
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+      std::fprintf(stderr, "blendem: error: rank %d: %s\n", rank, e.what());
+      MPI_Abort(MPI_COMM_WORLD, kExitFailure);
     }
   }
 }

@@ -4,14 +4,14 @@
 // reads the case, fills or resumes, writes every output and the checkpoints,
 // and steps through a RunStepper that hands the steps to every rank
 // (parallel/mpi_ranks.hpp) and gathers the whole state back for the outputs.
-// The other ranks read the case's model and serve rank 0 until it says the
-// run is over. A checkpoint is the whole state, so any rank count resumes it.
+// The other ranks serve rank 0 until it says the run is over, reading the
+// case's model once rank 0 has (its walls' grids then come from the cache). A checkpoint is the whole state, so any rank count resumes it.
 #include "blendem/app/commands.hpp"
 
 namespace blendem {
 
 // MPI_Init, the run on every rank, MPI_Finalize; the exit code of the run
-// (rank 0's; the other ranks 0, or 2 where the case could not be read there either).
+// (rank 0's; the other ranks 0).
 int run_across_ranks(const RunOptions& options);
 
 // `mpirun -np N blendem bench` (app/mpi_bench.cpp): the built-in bed or mixer

@@ -43,31 +43,6 @@ void take(const char*& at, const char* end, T* data, std::size_t count) {
   at += count * sizeof(T);
 }
 
-std::vector<char> bytes_of(const PartRecords& part) {
-  std::vector<char> bytes;
-  const std::uint64_t counts[3] = {part.loads.size(), part.beads.size(), part.pairs.size()};
-  put(bytes, &part.header, 1);
-  put(bytes, counts, 3);
-  put(bytes, part.loads.data(), part.loads.size());
-  put(bytes, part.beads.data(), part.beads.size());
-  put(bytes, part.pairs.data(), part.pairs.size());
-  return bytes;
-}
-
-PartRecords records_from(const char* at, const char* end) {
-  PartRecords part;
-  std::uint64_t counts[3];
-  take(at, end, &part.header, 1);
-  take(at, end, counts, 3);
-  part.loads.resize(counts[0]);
-  part.beads.resize(counts[1]);
-  part.pairs.resize(counts[2]);
-  take(at, end, part.loads.data(), part.loads.size());
-  take(at, end, part.beads.data(), part.beads.size());
-  take(at, end, part.pairs.data(), part.pairs.size());
-  return part;
-}
-
 // Keeps this rank's part of `split` and, from the others' ghosts, what it
 // sends to whom; the ghosts it receives from each rank.
 void keep_part(SplitState& split, MpiPart& part) {
@@ -391,6 +366,31 @@ void rebuild_locally(const Model& model, MpiPart& part) {
 }
 
 }  // namespace
+
+std::vector<char> bytes_of(const PartRecords& part) {
+  std::vector<char> bytes;
+  const std::uint64_t counts[3] = {part.loads.size(), part.beads.size(), part.pairs.size()};
+  put(bytes, &part.header, 1);
+  put(bytes, counts, 3);
+  put(bytes, part.loads.data(), part.loads.size());
+  put(bytes, part.beads.data(), part.beads.size());
+  put(bytes, part.pairs.data(), part.pairs.size());
+  return bytes;
+}
+
+PartRecords records_from(const char* at, const char* end) {
+  PartRecords part;
+  std::uint64_t counts[3];
+  take(at, end, &part.header, 1);
+  take(at, end, counts, 3);
+  part.loads.resize(counts[0]);
+  part.beads.resize(counts[1]);
+  part.pairs.resize(counts[2]);
+  take(at, end, part.loads.data(), part.loads.size());
+  take(at, end, part.beads.data(), part.beads.size());
+  take(at, end, part.pairs.data(), part.pairs.size());
+  return part;
+}
 
 MpiPart split_across(const Model& model, const State& whole, MPI_Comm comm) {
   MpiPart part;

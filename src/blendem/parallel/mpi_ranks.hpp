@@ -48,6 +48,11 @@ struct MpiPart {
   } scratch;
 };
 
+// A part's records as bytes and back (what the messages carry); records_from
+// throws std::runtime_error on bytes too short for what they announce.
+std::vector<char> bytes_of(const PartRecords& part);
+PartRecords records_from(const char* at, const char* end);
+
 // Every rank holds the same `whole` (the fill is the same everywhere); each
 // keeps its part of the cut by counts into the communicator's size.
 MpiPart split_across(const Model& model, const State& whole, MPI_Comm comm);
