@@ -22,7 +22,7 @@ namespace blendem {
 namespace {
 
 // What rank 0 tells the others, broadcast as two words: the command and its steps.
-enum Command : std::uint64_t { kStart = 1, kAdvance = 2, kEnd = 3 };
+enum Command : std::uint64_t { kStart = 1, kAdvance = 2, kEnd = 3, kGather = 4 };
 
 void tell(Command command, std::uint64_t steps = 0) {
   std::uint64_t words[2] = {command, steps};
@@ -66,13 +66,40 @@ bool advance_part(const Model& model, MpiPart& part, std::uint64_t steps) {
 
 class MpiRunStepper final : public RunStepper {
  public:
-  void advance(const Model& model, State& state, std::uint64_t steps) override {
+  void advance(const Model& model, State& state, std::uint64_t steps, bool read) override {
     if (!part_) {
       tell(kStart);
       part_ = start_part(model, &state);
     }
     tell(kAdvance, steps);
     advance_part(model, *part_, steps);  // a guard's StepFault goes to the run loop, as in one process
+    bool gather = read;
+    MPI_Bcast(&gather, 1, MPI_CXX_BOOL, 0, MPI_COMM_WORLD);
+    if (read)
+      take_whole(state);
+    else
+      state.time = part_->mine.state.time, state.step = part_->mine.state.step, stale_ = true;
+  }
+  void before_checkpoint(const Model& model, State& state) override {
+    if (!part_) return;
+    if (stale_) {
+      tell(kGather);
+      bool gather = true;
+      MPI_Bcast(&gather, 1, MPI_CXX_BOOL, 0, MPI_COMM_WORLD);
+      take_whole(state);
+    }
+    // The gathered list holds the live pairs alone; a checkpoint's is built at its positions.
+    rebuild_neighbors(model, state);
+  }
+  int ranks() const override {
+    int n = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &n);
+    return n;
+  }
+
+ private:
+  // The ranks' beads gathered into `state`.
+  void take_whole(State& state) {
     State whole = *gather_on_root(*part_);
     state.particles = std::move(whole.particles);
     state.neighbors = std::move(whole.neighbors);
@@ -82,19 +109,10 @@ class MpiRunStepper final : public RunStepper {
     state.step = whole.step;
     state.rebuilds = whole.rebuilds;
     state.overlap_beyond_steps = whole.overlap_beyond_steps;
+    stale_ = false;
   }
-  void before_checkpoint(const Model& model, State& state) override {
-    // The gathered list holds the live pairs alone; a checkpoint's is built at its positions.
-    if (part_) rebuild_neighbors(model, state);
-  }
-  int ranks() const override {
-    int n = 1;
-    MPI_Comm_size(MPI_COMM_WORLD, &n);
-    return n;
-  }
-
- private:
   std::optional<MpiPart> part_;
+  bool stale_ = false;  // `state`'s beads lag the ranks'
 };
 
 // Ranks 1 and up: what rank 0 asks for. The case's model is read at the
@@ -119,9 +137,11 @@ int serve(const RunOptions& options) {
         }
       }
       if (command == kStart) part = start_part(*model, nullptr);
-      if (command == kAdvance) {
-        advance_part(*model, *part, steps);
-        gather_on_root(*part);
+      if (command == kAdvance) advance_part(*model, *part, steps);
+      if (command == kAdvance || command == kGather) {
+        bool gather = false;
+        MPI_Bcast(&gather, 1, MPI_CXX_BOOL, 0, MPI_COMM_WORLD);
+        if (gather) gather_on_root(*part);
       }
     } catch (const StepFault&) {
       // Rank 0 has it too, and reports it.

@@ -342,9 +342,13 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       if (options.stop_at_step > 0) next = std::min(next, std::max(options.stop_at_step, state.step + 1));
       core_share.start(), window_share.start();
       raise_at_step.check(state.step, true);
-      if (s.stepper)
-        s.stepper->advance(model, state, next - state.step);
-      else
+      if (s.stepper) {
+        // Across ranks the whole comes back to this rank only for the steps whose state is read.
+        const auto due = [&](std::uint64_t every) { return every && next % every == 0; };
+        const bool read = next == total_steps || due(series_every) || due(snapshot_every) ||
+                          (mixing && due(analysis_every)) || (options.stop_at_step > 0 && next >= options.stop_at_step);
+        s.stepper->advance(model, state, next - state.step, read);
+      } else
         advance(model, state, next - state.step);
       core_share.stop(), window_share.stop();
       // Measured over stretches of some seconds of stepping, so that a short

@@ -18,9 +18,10 @@ namespace blendem {
 // (across MPI ranks: app/mpi_run.hpp). Outside the hot loops, so an interface.
 struct RunStepper {
   virtual ~RunStepper() = default;
-  // `steps` steps; `state` is then the whole state again, for the outputs.
-  virtual void advance(const Model& model, State& state, std::uint64_t steps) = 0;
-  // Makes `state` a checkpoint's (its list built at its positions).
+  // `steps` steps; with `read`, `state` is then the whole state again, for
+  // the outputs; without, only its clock is (the beads are the ranks').
+  virtual void advance(const Model& model, State& state, std::uint64_t steps, bool read) = 0;
+  // Makes `state` the whole and a checkpoint's (its list built at its positions).
   virtual void before_checkpoint(const Model& model, State& state) = 0;
   virtual int ranks() const = 0;
 };
