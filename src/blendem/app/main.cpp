@@ -56,7 +56,9 @@ int main(int argc, char** argv) {
       "(it holds DIR/.lock). `--resume DIR` continues a run from its last checkpoint, bitwise as if it had not\n"
       "stopped (with the same thread count or not: results do not depend on it), once the folder is shown to hold\n"
       "what the checkpoint's run had written. The default folder is out/NAME, NAME the case's name: 1 to 100\n"
-      "characters of A-Z a-z 0-9 . _ - +.");
+      "characters of A-Z a-z 0-9 . _ - +.\n"
+      "Across MPI ranks (a build with MPI, see --version): `mpirun -np N blendem run CASE --threads T` writes the\n"
+      "same files; a checkpoint resumes at any rank count (docs/SCALING.md for the split of a node).");
   run_cmd->add_option("case", run.case_file, "case file (TOML); every key is listed in cases/reference.toml");
   run_cmd->add_option("--resume", run.resume_dir, "continue the run in this output folder from its checkpoint");
   run_cmd->add_option("--stop-at-step", run.stop_at_step,
@@ -86,7 +88,8 @@ int main(int argc, char** argv) {
       "Prints particle-steps/s, ns per particle-step, the share of their cores the threads got (well below 1:\n"
       "other processes ran on them, and the figures are not the machine's; it warns), bytes and contacts per\n"
       "particle, the time of each phase of the step, and of one analysis (mixing indices and surface field)\n"
-      "and one VTK snapshot of the beads.");
+      "and one VTK snapshot of the beads. Under `mpirun -np N` (a build with MPI): the bed or mixer across the\n"
+      "ranks, with each rank's beads, ghosts, bytes sent a step and time in MPI.");
   bench_cmd->add_option("--case", bench.bench_case,
                         "bed: the settled box of issue 6 (default); mixer: the reference ribbon mixer (SPEC §4,\n"
                         "SDF walls) filled with Table 1 beads and settled once (cached), the blade at 60 rpm")

@@ -1,0 +1,202 @@
+#include <algorithm>
+
+#include "blendem/neighbor/list_layout.hpp"
+#include "blendem/parallel/mpi_support.hpp"
+
+namespace blendem::mpi_detail {
+namespace {
+
+// Bytes to each rank and from each (collective): counts all-to-all, then the bytes.
+std::vector<std::vector<char>> swap_bytes(MpiPart& part, const std::vector<std::vector<char>>& out) {
+  Timed timed{part.comm_seconds};
+  const int ranks = part.size;
+  std::vector<int> send_counts(ranks), receive_counts(ranks), send_at(ranks), receive_at(ranks);
+  long long sent = 0, received = 0;
+  for (int q = 0; q < ranks; ++q) {
+    if (out[q].size() > 0x7FFFFFFF) throw std::runtime_error("MPI: a rebuild's message exceeds 2 GB");
+    send_counts[q] = static_cast<int>(out[q].size());
+  }
+  check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT, part.comm),
+        "counting the rebuild's messages");
+  for (int q = 0; q < ranks; ++q) {
+    send_at[q] = static_cast<int>(sent), receive_at[q] = static_cast<int>(received);
+    sent += send_counts[q], received += receive_counts[q];
+    if (sent > 0x7FFFFFFF || received > 0x7FFFFFFF) throw std::runtime_error("MPI: a rebuild's messages exceed 2 GB");
+  }
+  std::vector<char> flat_out(static_cast<std::size_t>(sent)), flat_in(static_cast<std::size_t>(received));
+  for (int q = 0; q < ranks; ++q)
+    if (!out[q].empty()) std::memcpy(flat_out.data() + send_at[q], out[q].data(), out[q].size());
+  check(MPI_Alltoallv(flat_out.data(), send_counts.data(), send_at.data(), MPI_BYTE, flat_in.data(),
+                      receive_counts.data(), receive_at.data(), MPI_BYTE, part.comm),
+        "the rebuild's exchange");
+  part.bytes_sent += static_cast<std::uint64_t>(sent - send_counts[part.rank]);
+  std::vector<std::vector<char>> in(ranks);
+  for (int q = 0; q < ranks; ++q) in[q].assign(flat_in.data() + receive_at[q], flat_in.data() + receive_at[q] + receive_counts[q]);
+  return in;
+}
+
+BeadRecord record_of(const ParticleStore& p, std::size_t l, bool with_walls) {
+  BeadRecord b;
+  b.id = p.id[l], b.type = p.type[l], b.radius = p.radius[l], b.inv_mass = p.inv_mass[l];
+  b.inv_inertia = p.inv_inertia[l], b.position = p.position[l], b.velocity = p.velocity[l];
+  b.angular_velocity = p.angular_velocity[l], b.force = p.force[l], b.torque = p.torque[l];
+  if (with_walls) b.slots = p.wall_slots_of(l), b.rolling = p.wall_rolling_of(l);
+  return b;
+}
+
+void put_bead(ParticleStore& p, std::size_t l, const BeadRecord& b) {
+  p.id[l] = b.id, p.type[l] = b.type, p.radius[l] = b.radius, p.inv_mass[l] = b.inv_mass;
+  p.inv_inertia[l] = b.inv_inertia, p.position[l] = b.position, p.velocity[l] = b.velocity;
+  p.angular_velocity[l] = b.angular_velocity, p.force[l] = b.force, p.torque[l] = b.torque;
+}
+
+// Bead `from` moved down to `to` (< from) with its wall set.
+void move_bead(ParticleStore& p, std::size_t from, std::size_t to) {
+  p.id[to] = p.id[from], p.type[to] = p.type[from], p.radius[to] = p.radius[from];
+  p.inv_mass[to] = p.inv_mass[from], p.inv_inertia[to] = p.inv_inertia[from];
+  p.position[to] = p.position[from], p.velocity[to] = p.velocity[from];
+  p.angular_velocity[to] = p.angular_velocity[from], p.force[to] = p.force[from], p.torque[to] = p.torque[from];
+  p.wall_set[to] = p.wall_set[from];
+}
+
+}  // namespace
+
+// A rebuild with the cut kept: the beads that left this rank's box go to the
+// ranks that now own them with their wall slots and the springs of their
+// pairs (this rank's list holds them from their side); every rank then sends
+// each other rank its beads within the halo of that rank's box as ghosts. The
+// springs of the new part are this rank's own where it held the pair, the
+// migrants' where they came with them. Only messages between ranks whose
+// boxes meet carry anything.
+void rebuild_locally(const Model& model, MpiPart& part) {
+  State& st = part.mine.state;
+  ParticleStore& p = st.particles;
+  MpiPart::Scratch& x = part.scratch;
+  const int ranks = part.size;
+  const std::size_t owned = p.owned();
+  const double halo = halo_of(model, p);
+  live_pairs(st, x.carry, x.springs);  // by ids, from their rows' side
+  std::uint32_t top = 0;
+  for (std::uint32_t id : p.id) top = std::max(top, id);
+  x.destination.assign(top + 1, -1);
+  // The migrants out (with their wall slots), the others moved down in order.
+  std::vector<std::vector<BeadRecord>> leaving(ranks);
+  std::size_t kept = 0;
+  for (std::size_t l = 0; l < owned; ++l) {
+    const int to = static_cast<int>(owner_of(part.cut, p.position[l]));
+    if (to != part.rank) {
+      leaving[to].push_back(record_of(p, l, true));
+      x.destination[p.id[l]] = to;
+    } else {
+      if (kept != l) move_bead(p, l, kept);
+      ++kept;
+    }
+  }
+  // Each migrant's pairs go with it (this rank held them from its side).
+  std::vector<std::vector<PairRecord>> leaving_pairs(ranks);
+  for (const PairRecord& q : x.springs) {
+    const int da = q.a <= top ? x.destination[q.a] : -1, db = q.b <= top ? x.destination[q.b] : -1;
+    if (da >= 0) leaving_pairs[da].push_back(q);
+    if (db >= 0 && db != da) leaving_pairs[db].push_back(q);
+  }
+  std::vector<std::vector<char>> out(ranks);
+  for (int q = 0; q < ranks; ++q) {
+    put_records(out[q], leaving[q]);
+    put_records(out[q], leaving_pairs[q]);
+  }
+  const std::vector<std::vector<char>> in = swap_bytes(part, out);
+  std::vector<BeadRecord> arrivals;
+  std::vector<PairRecord> arrived_pairs;
+  for (int q = 0; q < ranks; ++q) {
+    const char* at = in[q].data();
+    const char* end = at + in[q].size();
+    for (const BeadRecord& b : records_in<BeadRecord>(at, end)) arrivals.push_back(b);
+    for (const PairRecord& r : records_in<PairRecord>(at, end)) arrived_pairs.push_back(r);
+  }
+  // Ghosts: to each other rank, the beads owned here now within the halo of its box.
+  std::vector<std::vector<char>> ghosts_out(ranks);
+  part.send_ids.assign(ranks, {});
+  for (int q = 0; q < ranks; ++q) {
+    if (q == part.rank) continue;
+    std::vector<BeadRecord> sent;
+    for (std::size_t l = 0; l < kept; ++l)
+      if (distance_to(part.cut.boxes[q], p.position[l]) <= halo) {
+        sent.push_back(record_of(p, l, false));
+        part.send_ids[q].push_back(p.id[l]);
+      }
+    for (const BeadRecord& b : arrivals)
+      if (distance_to(part.cut.boxes[q], b.position) <= halo) {
+        BeadRecord g = b;
+        g.slots = WallSlots{};
+        g.rolling = WallRolling{};
+        sent.push_back(g);
+        part.send_ids[q].push_back(b.id);
+      }
+    put_records(ghosts_out[q], sent);
+  }
+  const std::vector<std::vector<char>> ghosts_in = swap_bytes(part, ghosts_out);
+  std::vector<BeadRecord> ghosts;
+  std::vector<std::uint32_t> ghost_from;
+  for (int q = 0; q < ranks; ++q) {
+    const char* at = ghosts_in[q].data();
+    for (const BeadRecord& b : records_in<BeadRecord>(at, at + ghosts_in[q].size())) {
+      ghosts.push_back(b);
+      ghost_from.push_back(static_cast<std::uint32_t>(q));
+    }
+  }
+  // The part in place: the beads that stayed, the arrivals, the ghosts.
+  const std::size_t owned_now = kept + arrivals.size(), n = owned_now + ghosts.size();
+  p.resize(n);
+  p.ghosts = ghosts.size();
+  for (std::size_t k = 0; k < arrivals.size(); ++k) {
+    put_bead(p, kept + k, arrivals[k]);
+    p.wall_set[kept + k] = kNoWallSet;
+    p.set_wall_slots(kept + k, arrivals[k].slots, arrivals[k].rolling);
+  }
+  for (std::size_t g = 0; g < ghosts.size(); ++g) {
+    put_bead(p, owned_now + g, ghosts[g]);
+    p.wall_set[owned_now + g] = kNoWallSet;
+  }
+  for (std::uint32_t id : p.id) top = std::max(top, id);
+  x.local.assign(top + 1, 0xFFFFFFFFu);
+  for (std::size_t l = 0; l < n; ++l) x.local[p.id[l]] = static_cast<std::uint32_t>(l);
+  // Springs: the arrivals' for their pairs, this rank's own for the rest,
+  // into the carry that the next rebuild takes them from.
+  x.pairs.clear();
+  auto add = [&](const PairRecord& q, bool only_if_stayed) {
+    if (q.a > top || q.b > top) return;
+    const std::uint32_t la = x.local[q.a], lb = x.local[q.b];
+    if (la == 0xFFFFFFFFu || lb == 0xFFFFFFFFu) return;
+    // A pair of an arrival is the arrival's old owner's.
+    if (only_if_stayed && ((la >= kept && la < owned_now) || (lb >= kept && lb < owned_now))) return;
+    if (la < lb)
+      x.pairs.push_back({la, lb, q.spring, q.rolling});
+    else
+      x.pairs.push_back({lb, la, mirrored(q.spring), mirrored(q.rolling)});
+  };
+  for (const PairRecord& q : arrived_pairs) add(q, false);
+  for (const PairRecord& q : x.springs) add(q, true);
+  // Row by row (a counting sort: within a row the carry is searched, in any order).
+  SpringCarry& carry = st.work.spring_carry;
+  const bool with_rolling = st.neighbors.history_width == kRollingHistory;
+  carry.offsets.assign(n + 1, 0);
+  for (const LocalPair& q : x.pairs) ++carry.offsets[q.row + 1];
+  for (std::size_t i = 0; i < n; ++i) carry.offsets[i + 1] += carry.offsets[i];
+  carry.partner.resize(x.pairs.size());
+  carry.spring.resize(x.pairs.size());
+  carry.rolling.resize(with_rolling ? x.pairs.size() : 0);
+  x.local.assign(carry.offsets.begin(), carry.offsets.end() - 1);  // each row's next place
+  for (const LocalPair& q : x.pairs) {
+    const std::uint32_t at = x.local[q.row]++;
+    carry.partner[at] = q.partner;
+    carry.spring[at] = q.spring;
+    if (with_rolling) carry.rolling[at] = q.rolling;
+  }
+  part.mine.ghost_rank = ghost_from;
+  part.mine.ghost_index.clear();  // the ghosts come by their owners' send lists
+  part.receive_slots.assign(ranks, {});
+  for (std::size_t g = 0; g < ghost_from.size(); ++g)
+    part.receive_slots[ghost_from[g]].push_back(static_cast<std::uint32_t>(owned_now + g));
+}
+
+}  // namespace blendem::mpi_detail
