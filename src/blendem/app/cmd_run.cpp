@@ -129,6 +129,13 @@ State bed_from_snapshot(const Case& c) {
   }
 }
 
+// Each MPI rank needs a bead of its own.
+void check_rank_count(const std::string& where, std::size_t beads, int ranks) {
+  if (static_cast<std::size_t>(ranks) > beads)
+    throw InputError(where + ": " + std::to_string(beads) + " beads cannot be split across " + std::to_string(ranks) +
+                     " MPI ranks (a rank needs a bead); launch at most " + std::to_string(beads) + " ranks");
+}
+
 RunSetup start_new(const RunOptions& options) {
   RunSetup s;
   s.run_case = load_case(options.case_file);
@@ -145,11 +152,7 @@ RunSetup start_new(const RunOptions& options) {
                        e.what());
     }
   }
-  // Before anything is written: each rank needs a bead of its own.
-  if (static_cast<std::size_t>(options.ranks) > s.state.particles.size())
-    throw InputError(options.case_file + ": " + std::to_string(s.state.particles.size()) + " beads cannot be split " +
-                     "across " + std::to_string(options.ranks) + " MPI ranks (a rank needs a bead); launch at most " +
-                     std::to_string(s.state.particles.size()) + " ranks");
+  check_rank_count(options.case_file, s.state.particles.size(), options.ranks);  // before anything is written
   prepare_output(s.out_dir, options.force);
   // The run keeps its own copy of the case; a resume reads that copy.
   const fs::path copy = fs::path(s.out_dir) / "case.toml";
@@ -197,10 +200,7 @@ RunSetup start_resumed(const RunOptions& options) {
     if (const std::string why = folder_mismatch(*record, s.record, s.state); !why.empty())
       throw InputError(s.out_dir + ": " + why);
   if (s.run_case.analysis.interval > 0) s.labels = read_labels((fs::path(s.out_dir) / "labels.bin").string());
-  if (static_cast<std::size_t>(options.ranks) > s.state.particles.size())
-    throw InputError(checkpoint + ": " + std::to_string(s.state.particles.size()) + " beads cannot be split across " +
-                     std::to_string(options.ranks) + " MPI ranks (a rank needs a bead); launch at most " +
-                     std::to_string(s.state.particles.size()) + " ranks");
+  check_rank_count(checkpoint, s.state.particles.size(), options.ranks);
   try {
     resume(s.run_case.model, s.state);
   } catch (const std::invalid_argument& e) {

@@ -22,7 +22,8 @@ namespace blendem {
 namespace {
 
 // What rank 0 tells the others, broadcast as two words: the command and its steps.
-enum Command : std::uint64_t { kStart = 1, kAdvance = 2, kEnd = 3, kGather = 4 };
+// kAdvanceRead: the steps, then the whole to rank 0; kGather: the whole alone.
+enum Command : std::uint64_t { kStart = 1, kAdvance = 2, kEnd = 3, kGather = 4, kAdvanceRead = 5 };
 
 void tell(Command command, std::uint64_t steps = 0) {
   std::uint64_t words[2] = {command, steps};
@@ -58,10 +59,9 @@ MpiPart start_part(const Model& model, const State* whole_on_root) {
   return part;
 }
 
-// `steps` steps of every rank; false when a guard tripped (on every rank alike).
-bool advance_part(const Model& model, MpiPart& part, std::uint64_t steps) {
+// `steps` steps of every rank (a guard's StepFault is thrown on every rank alike).
+void advance_part(const Model& model, MpiPart& part, std::uint64_t steps) {
   for (std::uint64_t s = 0; s < steps; ++s) step_across(model, part);
-  return true;
 }
 
 class MpiRunStepper final : public RunStepper {
@@ -71,10 +71,8 @@ class MpiRunStepper final : public RunStepper {
       tell(kStart);
       part_ = start_part(model, &state);
     }
-    tell(kAdvance, steps);
+    tell(read ? kAdvanceRead : kAdvance, steps);
     advance_part(model, *part_, steps);  // a guard's StepFault goes to the run loop, as in one process
-    bool gather = read;
-    MPI_Bcast(&gather, 1, MPI_CXX_BOOL, 0, MPI_COMM_WORLD);
     if (read)
       take_whole(state);
     else
@@ -84,8 +82,6 @@ class MpiRunStepper final : public RunStepper {
     if (!part_) return;
     if (stale_) {
       tell(kGather);
-      bool gather = true;
-      MPI_Bcast(&gather, 1, MPI_CXX_BOOL, 0, MPI_COMM_WORLD);
       take_whole(state);
     }
     // The gathered list holds the live pairs alone; a checkpoint's is built at its positions.
@@ -137,12 +133,8 @@ int serve(const RunOptions& options) {
         }
       }
       if (command == kStart) part = start_part(*model, nullptr);
-      if (command == kAdvance) advance_part(*model, *part, steps);
-      if (command == kAdvance || command == kGather) {
-        bool gather = false;
-        MPI_Bcast(&gather, 1, MPI_CXX_BOOL, 0, MPI_COMM_WORLD);
-        if (gather) gather_on_root(*part);
-      }
+      if (command == kAdvance || command == kAdvanceRead) advance_part(*model, *part, steps);
+      if (command == kAdvanceRead || command == kGather) gather_on_root(*part);
     } catch (const StepFault&) {
       // Rank 0 has it too, and reports it.
     } catch (const std::exception& e) {

@@ -15,7 +15,7 @@ namespace {
 // bead order, so that the pool is laid out alike on any thread count.
 void provide_wall_sets(const Model& model, State& state, const double* turned, bool cull) {
   ParticleStore& p = state.particles;
-  const std::size_t n = p.size(), bodies = model.bodies.size();
+  const std::size_t n = p.size(), owned = p.owned(), bodies = model.bodies.size();
   if (bodies == 0) return;
   auto needs = [&](std::size_t i) {
     if (p.wall_set[i] != kNoWallSet) return false;
@@ -41,7 +41,7 @@ void provide_wall_sets(const Model& model, State& state, const double* turned, b
     if (!settled(b)) {
       float* floor = floors ? state.work.block_cull_floor.data() + b * bodies : nullptr;
       for (std::size_t k = 0; floor && k < bodies; ++k) floor[k] = INFINITY;
-      for (std::size_t i = b * kReduceBlock; i < std::min(p.owned(), (b + 1) * kReduceBlock); ++i) {
+      for (std::size_t i = b * kReduceBlock; i < std::min(owned, (b + 1) * kReduceBlock); ++i) {
         if (needs(i)) {
           ++count;
         } else if (floor && p.wall_set[i] == kNoWallSet) {
@@ -59,7 +59,7 @@ void provide_wall_sets(const Model& model, State& state, const double* turned, b
   for (std::ptrdiff_t b = 0; b < blocks_of(n); ++b) {
     if (first[b + 1] == first[b]) continue;  // most blocks, most steps
     std::uint32_t next = static_cast<std::uint32_t>(old_size + first[b]);
-    for (std::size_t i = b * kReduceBlock; i < std::min(p.owned(), (b + 1) * kReduceBlock); ++i)
+    for (std::size_t i = b * kReduceBlock; i < std::min(owned, (b + 1) * kReduceBlock); ++i)
       if (needs(i)) p.wall_set[i] = next++;
   }
 }

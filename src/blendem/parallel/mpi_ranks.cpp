@@ -55,8 +55,10 @@ void exchange_ghosts(MpiPart& part) {
   Timed timed{part.comm_seconds};
   ParticleStore& p = part.mine.state.particles;
   const int ranks = part.size;
-  std::vector<std::vector<Vec3>> out(ranks), in(ranks);
-  std::vector<MPI_Request> requests;
+  std::vector<std::vector<Vec3>>& out = part.scratch.ghosts_out;
+  std::vector<std::vector<Vec3>>& in = part.scratch.ghosts_in;
+  std::vector<MPI_Request>& requests = part.scratch.requests;
+  out.resize(ranks), in.resize(ranks), requests.clear();
   for (int q = 0; q < ranks; ++q) {
     if (!part.receive_slots[q].empty()) {
       in[q].resize(3 * part.receive_slots[q].size());
@@ -69,7 +71,7 @@ void exchange_ghosts(MpiPart& part) {
   for (int q = 0; q < ranks; ++q) {
     if (part.send_index[q].empty()) continue;
     std::vector<Vec3>& o = out[q];
-    o.reserve(3 * part.send_index[q].size());
+    o.clear();
     for (std::uint32_t i : part.send_index[q]) {
       o.push_back(p.position[i]);
       o.push_back(p.velocity[i]);
@@ -203,14 +205,7 @@ RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSet
       Timed resplit{part.resplit_seconds};
       const State whole = whole_of(parts);
       const Decomposition cut = bisect(whole.particles.position, split_domain(model, whole.particles), part.size);
-      std::vector<std::uint32_t> was;  // by id, the rank that owned it
-      for (std::uint32_t q = 0; q < parts.size(); ++q)
-        for (const BeadRecord& b : parts[q].beads) {
-          if (b.id >= was.size()) was.resize(b.id + 1, 0);
-          was[b.id] = q;
-        }
-      for (std::size_t i = 0; i < whole.particles.size(); ++i)
-        outcome.migrated += owner_of(cut, whole.particles.position[i]) != was[whole.particles.id[i]];
+      outcome.migrated = migrants(parts, whole, cut);
       SplitState split = split_state(model, whole, cut);
       keep_part(split, part);
       outcome.rebalanced = true;

@@ -38,8 +38,11 @@ struct MpiPart {
   // putting the whole together and splitting it again at the rebuilds.
   double comm_seconds = 0, resplit_seconds = 0;
   std::uint64_t rebuilds = 0;
-  // A rebuild's scratch, kept so that no rebuild faults its arrays in afresh.
+  // The steps' and the rebuilds' scratch, kept so that no step allocates
+  // and no rebuild faults its arrays in afresh.
   struct Scratch {
+    std::vector<std::vector<Vec3>> ghosts_out, ghosts_in;  // per rank: the ghosts' motion
+    std::vector<MPI_Request> requests;
     SpringCarry carry;
     std::vector<PairRecord> springs;
     std::vector<LocalPair> pairs;

@@ -35,27 +35,9 @@ std::vector<std::vector<char>> swap_bytes(MpiPart& part, const std::vector<std::
   return in;
 }
 
-BeadRecord record_of(const ParticleStore& p, std::size_t l, bool with_walls) {
-  BeadRecord b;
-  b.id = p.id[l], b.type = p.type[l], b.radius = p.radius[l], b.inv_mass = p.inv_mass[l];
-  b.inv_inertia = p.inv_inertia[l], b.position = p.position[l], b.velocity = p.velocity[l];
-  b.angular_velocity = p.angular_velocity[l], b.force = p.force[l], b.torque = p.torque[l];
-  if (with_walls) b.slots = p.wall_slots_of(l), b.rolling = p.wall_rolling_of(l);
-  return b;
-}
-
-void put_bead(ParticleStore& p, std::size_t l, const BeadRecord& b) {
-  p.id[l] = b.id, p.type[l] = b.type, p.radius[l] = b.radius, p.inv_mass[l] = b.inv_mass;
-  p.inv_inertia[l] = b.inv_inertia, p.position[l] = b.position, p.velocity[l] = b.velocity;
-  p.angular_velocity[l] = b.angular_velocity, p.force[l] = b.force, p.torque[l] = b.torque;
-}
-
 // Bead `from` moved down to `to` (< from) with its wall set.
 void move_bead(ParticleStore& p, std::size_t from, std::size_t to) {
-  p.id[to] = p.id[from], p.type[to] = p.type[from], p.radius[to] = p.radius[from];
-  p.inv_mass[to] = p.inv_mass[from], p.inv_inertia[to] = p.inv_inertia[from];
-  p.position[to] = p.position[from], p.velocity[to] = p.velocity[from];
-  p.angular_velocity[to] = p.angular_velocity[from], p.force[to] = p.force[from], p.torque[to] = p.torque[from];
+  put_bead(p, to, bead_record(p, from, false));
   p.wall_set[to] = p.wall_set[from];
 }
 
@@ -85,7 +67,7 @@ void rebuild_locally(const Model& model, MpiPart& part) {
   for (std::size_t l = 0; l < owned; ++l) {
     const int to = static_cast<int>(owner_of(part.cut, p.position[l]));
     if (to != part.rank) {
-      leaving[to].push_back(record_of(p, l, true));
+      leaving[to].push_back(bead_record(p, l, true));
       x.destination[p.id[l]] = to;
     } else {
       if (kept != l) move_bead(p, l, kept);
@@ -121,7 +103,7 @@ void rebuild_locally(const Model& model, MpiPart& part) {
     std::vector<BeadRecord> sent;
     for (std::size_t l = 0; l < kept; ++l)
       if (distance_to(part.cut.boxes[q], p.position[l]) <= halo) {
-        sent.push_back(record_of(p, l, false));
+        sent.push_back(bead_record(p, l, false));
         part.send_ids[q].push_back(p.id[l]);
       }
     for (const BeadRecord& b : arrivals)

@@ -12,26 +12,6 @@ namespace {
 
 inline constexpr std::uint32_t kAbsent = 0xFFFFFFFFu;
 
-// Copies bead `from` of `src` into slot `to` of `dst` (sized), without its wall slots.
-void copy_bead(const ParticleStore& src, std::size_t from, ParticleStore& dst, std::size_t to) {
-  dst.id[to] = src.id[from];
-  dst.type[to] = src.type[from];
-  dst.radius[to] = src.radius[from];
-  dst.inv_mass[to] = src.inv_mass[from];
-  dst.inv_inertia[to] = src.inv_inertia[from];
-  dst.position[to] = src.position[from];
-  dst.velocity[to] = src.velocity[from];
-  dst.angular_velocity[to] = src.angular_velocity[from];
-  dst.force[to] = src.force[from];
-  dst.torque[to] = src.torque[from];
-}
-
-using PairSprings = LocalPair;
-
-void lay_pairs(std::vector<PairSprings>& pairs, std::size_t n, unsigned width, NeighborList& list) {
-  lay_local_pairs(pairs, n, width, list);
-}
-
 }  // namespace
 
 void lay_local_pairs(std::vector<LocalPair>& pairs, std::size_t n, unsigned width, NeighborList& list) {
@@ -100,6 +80,34 @@ void live_pairs(const State& part, SpringCarry& scratch, std::vector<PairRecord>
   });
 }
 
+BeadRecord bead_record(const ParticleStore& p, std::size_t l, bool with_walls) {
+  BeadRecord b;
+  b.id = p.id[l], b.type = p.type[l], b.radius = p.radius[l], b.inv_mass = p.inv_mass[l];
+  b.inv_inertia = p.inv_inertia[l], b.position = p.position[l], b.velocity = p.velocity[l];
+  b.angular_velocity = p.angular_velocity[l], b.force = p.force[l], b.torque = p.torque[l];
+  if (with_walls) b.slots = p.wall_slots_of(l), b.rolling = p.wall_rolling_of(l);
+  return b;
+}
+
+void put_bead(ParticleStore& p, std::size_t l, const BeadRecord& b) {
+  p.id[l] = b.id, p.type[l] = b.type, p.radius[l] = b.radius, p.inv_mass[l] = b.inv_mass;
+  p.inv_inertia[l] = b.inv_inertia, p.position[l] = b.position, p.velocity[l] = b.velocity;
+  p.angular_velocity[l] = b.angular_velocity, p.force[l] = b.force, p.torque[l] = b.torque;
+}
+
+std::size_t migrants(const std::vector<PartRecords>& parts, const State& whole, const Decomposition& cut) {
+  std::vector<std::uint32_t> was;  // by id, the rank that owned it
+  for (std::uint32_t q = 0; q < parts.size(); ++q)
+    for (const BeadRecord& b : parts[q].beads) {
+      if (b.id >= was.size()) was.resize(b.id + 1, 0);
+      was[b.id] = q;
+    }
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < whole.particles.size(); ++i)
+    moved += owner_of(cut, whole.particles.position[i]) != was[whole.particles.id[i]];
+  return moved;
+}
+
 double halo_of(const Model& model, const ParticleStore& particles) {
   double largest = 0;
   for (double r : particles.radius) largest = std::max(largest, r);
@@ -146,12 +154,12 @@ SplitState split_state(const Model& model, const State& whole, const Decompositi
     p.resize(members.size());
     p.rolling_history = all.rolling_history;
     for (std::size_t l = 0; l < members.size(); ++l) {
-      copy_bead(all, members[l], p, l);
+      put_bead(p, l, bead_record(all, members[l], false));
       local_of[members[l]] = static_cast<std::uint32_t>(l);
       if (l < owned) p.set_wall_slots(l, all.wall_slots_of(members[l]), all.wall_rolling_of(members[l]));
     }
     p.ghosts = members.size() - owned;
-    std::vector<PairSprings> pairs;
+    std::vector<LocalPair> pairs;
     for_each_carried(carry, [&](std::uint32_t i, std::uint32_t j, Vec3 spring, Vec3 rolling) {
       const std::uint32_t li = local_of[i], lj = local_of[j];
       if (li == kAbsent || lj == kAbsent) return;
@@ -160,7 +168,7 @@ SplitState split_state(const Model& model, const State& whole, const Decompositi
       else
         pairs.push_back({lj, li, mirrored(spring), mirrored(rolling)});
     });
-    lay_pairs(pairs, members.size(), whole.neighbors.history_width, s.neighbors);
+    lay_local_pairs(pairs, members.size(), whole.neighbors.history_width, s.neighbors);
     for (std::uint32_t m : members) local_of[m] = kAbsent;
     s.time = whole.time;
     s.step = whole.step;
@@ -187,21 +195,7 @@ PartRecords records_of(const State& part) {
   if (p.ghosts > 0) out.header.diagnostics.contacts = owned_contacts(part);
   out.loads = part.loads;
   out.beads.resize(p.owned());
-  for (std::size_t l = 0; l < p.owned(); ++l) {
-    BeadRecord& b = out.beads[l];
-    b.id = p.id[l];
-    b.type = p.type[l];
-    b.radius = p.radius[l];
-    b.inv_mass = p.inv_mass[l];
-    b.inv_inertia = p.inv_inertia[l];
-    b.position = p.position[l];
-    b.velocity = p.velocity[l];
-    b.angular_velocity = p.angular_velocity[l];
-    b.force = p.force[l];
-    b.torque = p.torque[l];
-    b.slots = p.wall_slots_of(l);
-    b.rolling = p.wall_rolling_of(l);
-  }
+  for (std::size_t l = 0; l < p.owned(); ++l) out.beads[l] = bead_record(p, l, true);
   // The pairs this rank keeps: those whose lower-id bead it owns.
   SpringCarry carry;
   collect_springs(part.neighbors, carry);
@@ -244,20 +238,11 @@ State whole_of(const std::vector<PartRecords>& parts) {
   for (std::uint32_t id = 0; id <= top; ++id) {
     if (part_of[id] == kAbsent) continue;
     const BeadRecord& b = parts[part_of[id]].beads[place_of[id]];
-    all.id[next] = b.id;
-    all.type[next] = b.type;
-    all.radius[next] = b.radius;
-    all.inv_mass[next] = b.inv_mass;
-    all.inv_inertia[next] = b.inv_inertia;
-    all.position[next] = b.position;
-    all.velocity[next] = b.velocity;
-    all.angular_velocity[next] = b.angular_velocity;
-    all.force[next] = b.force;
-    all.torque[next] = b.torque;
+    put_bead(all, next, b);
     all.set_wall_slots(next, b.slots, b.rolling);
     whole_index[id] = static_cast<std::uint32_t>(next++);
   }
-  std::vector<PairSprings> pairs;
+  std::vector<LocalPair> pairs;
   for (const PartRecords& part : parts)
     for (const PairRecord& q : part.pairs) {
       if (q.a > top || q.b > top || whole_index[q.a] == kAbsent || whole_index[q.b] == kAbsent)
@@ -268,7 +253,7 @@ State whole_of(const std::vector<PartRecords>& parts) {
       else
         pairs.push_back({wb, wa, mirrored(q.spring), mirrored(q.rolling)});
     }
-  lay_pairs(pairs, total, head.history_width, whole.neighbors);
+  lay_local_pairs(pairs, total, head.history_width, whole.neighbors);
   whole.time = head.time;
   whole.step = head.step;
   whole.rebuilds = head.rebuilds;

@@ -78,6 +78,16 @@ struct PartRecords {
 };
 PartRecords records_of(const State& part);
 
+// Bead l of `p` as a record (its wall slots only `with_walls`), and a record
+// put into slot l of a sized store (the wall slots not: they go through
+// set_wall_slots).
+BeadRecord bead_record(const ParticleStore& p, std::size_t l, bool with_walls);
+void put_bead(ParticleStore& p, std::size_t l, const BeadRecord& b);
+
+// The beads of `whole` (put together from `parts`) that `cut` gives to
+// another rank than the part they came from.
+std::size_t migrants(const std::vector<PartRecords>& parts, const State& whole, const Decomposition& cut);
+
 // The parts put together: every owned bead once, in id order, with its wall
 // slots and each kept pair's springs; the loads summed over the parts. Not
 // initialized. Throws std::logic_error when a bead comes twice.

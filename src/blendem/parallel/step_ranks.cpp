@@ -22,15 +22,9 @@ RankStepOutcome step_ranks(const Model& model, SplitState& split, const RankStep
   refresh_ghosts(split);
   if (moved > kRebuildDisplacementFraction * model.neighbor.skin) {
     // Every rank rebuilds: the beads go where their boxes now are.
-    const State whole = gather_state(split);
-    std::vector<std::uint32_t> was;  // by id, the rank that owned it
-    for (std::uint32_t r = 0; r < split.ranks.size(); ++r) {
-      const ParticleStore& p = split.ranks[r].state.particles;
-      for (std::size_t l = 0; l < p.owned(); ++l) {
-        if (p.id[l] >= was.size()) was.resize(p.id[l] + 1, 0);
-        was[p.id[l]] = r;
-      }
-    }
+    std::vector<PartRecords> parts;
+    for (const RankPart& part : split.ranks) parts.push_back(records_of(part.state));
+    const State whole = whole_of(parts);
     Decomposition cut = split.cut;
     std::vector<std::size_t> counts(cut.ranks(), 0);
     for (const Vec3& r : whole.particles.position) ++counts[owner_of(cut, r)];
@@ -38,8 +32,7 @@ RankStepOutcome step_ranks(const Model& model, SplitState& split, const RankStep
       cut = bisect(whole.particles.position, split_domain(model, whole.particles), cut.ranks());
       outcome.rebalanced = true;
     }
-    for (std::size_t i = 0; i < whole.particles.size(); ++i)
-      outcome.migrated += owner_of(cut, whole.particles.position[i]) != was[whole.particles.id[i]];
+    outcome.migrated = migrants(parts, whole, cut);
     split = split_state(model, whole, cut);
     for (RankPart& part : split.ranks) adopt(model, part.state);
     outcome.rebuilt = true;
