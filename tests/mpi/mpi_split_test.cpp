@@ -104,6 +104,30 @@ TEST(MpiSplit, RanksFollowOneProcessNeverLoseABeadAndGatherToTheWhole) {
   }
   EXPECT_LT(worst, 1e-12);
   EXPECT_NEAR(ke, kinetic_energy(one), 1e-10 * kinetic_energy(one));
+  // Each pair's spring on one rank alone (the one that evaluates it), the
+  // ranks' together as many as one process's.
+  {
+    SpringCarry scratch;
+    std::vector<PairRecord> mine;
+    live_pairs(part.mine.state, scratch, mine);
+    std::vector<std::uint64_t> keys;
+    for (const PairRecord& q : mine)
+      keys.push_back(std::uint64_t{std::min(q.a, q.b)} << 32 | std::max(q.a, q.b));
+    int count = static_cast<int>(keys.size());
+    std::vector<int> counts(part.size), at(part.size, 0);
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (int q = 1; q < part.size; ++q) at[q] = at[q - 1] + counts[q - 1];
+    std::vector<std::uint64_t> all(static_cast<std::size_t>(at.back() + counts.back()));
+    MPI_Allgatherv(keys.data(), count, MPI_UINT64_T, all.data(), counts.data(), at.data(), MPI_UINT64_T,
+                   MPI_COMM_WORLD);
+    std::sort(all.begin(), all.end());
+    const std::size_t distinct = static_cast<std::size_t>(std::unique(all.begin(), all.end()) - all.begin());
+    SpringCarry reference;
+    collect_springs(one.neighbors, reference);
+    EXPECT_EQ(distinct, all.size()) << "springs held on two ranks";
+    EXPECT_EQ(all.size(), reference.offsets.back()) << "springs across the ranks, against one process's";
+    EXPECT_GT(all.size(), 500u);
+  }
   // The whole, gathered on every rank: every bead once, at its place.
   const State whole = gather_across(part);
   ASSERT_EQ(whole.particles.size(), one.particles.size());

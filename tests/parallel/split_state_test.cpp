@@ -11,6 +11,7 @@
 
 #include "blendem/fill/lattice.hpp"
 #include "blendem/integrate/step.hpp"
+#include "blendem/neighbor/list_layout.hpp"
 #include "blendem/parallel/split_state.hpp"
 #include "blendem/parallel/step_ranks.hpp"
 #include "support/paddle_box.hpp"
@@ -162,6 +163,77 @@ TEST(SplitState, RanksInLockstepFollowOneProcessAndNeverLoseABead) {
                 rebuilds, migrated, worst, ke / kinetic_energy(one) - 1);
     EXPECT_LT(worst, 1e-12) << ranks << " ranks";  // m; the beads are 1.5 mm (a lost spring: ≳ 1e-7)
     EXPECT_NEAR(ke, kinetic_energy(one), 1e-10 * kinetic_energy(one)) << ranks << " ranks";
+  }
+}
+
+// Each live pair's spring by its beads' ids (lower first), from the lower id's side.
+using SpringsById = std::map<std::pair<std::uint32_t, std::uint32_t>, Vec3>;
+void add_springs(const State& s, SpringsById& out, std::size_t& twice) {
+  SpringCarry scratch;
+  std::vector<PairRecord> pairs;
+  live_pairs(s, scratch, pairs);
+  for (const PairRecord& q : pairs) {
+    const bool lower = q.a < q.b;
+    twice += !out.emplace(std::pair{std::min(q.a, q.b), std::max(q.a, q.b)}, lower ? q.spring : mirrored(q.spring))
+                  .second;
+  }
+}
+
+// A pair's history in one place (the rank that owns its lower-id bead, which
+// alone evaluates it): after a few hundred steps of migration, no pair is
+// listed on two ranks, none of two ghosts, and the ranks' springs together
+// are one process's, to round-off.
+TEST(SplitState, EachPairsHistoryLivesOnOneRankAlone) {
+  const test::PaddleBox& box = test::stirred_box();
+  constexpr unsigned kSteps = 300;
+  State one = box.state;
+  advance(box.model, one, kSteps);
+  SpringsById reference;
+  std::size_t twice = 0;
+  add_springs(one, reference, twice);
+  ASSERT_GT(reference.size(), 500u);
+  double largest = 0;
+  for (const auto& [ids, s] : reference) largest = std::max(largest, norm(s));
+  for (unsigned ranks : {2u, 3u, 4u}) {
+    SplitState split = split_state(box.model, box.state, ranks);
+    for (RankPart& part : split.ranks) adopt(box.model, part.state);
+    std::size_t migrated = 0;
+    for (unsigned s = 0; s < kSteps; ++s) migrated += step_ranks(box.model, split).migrated;
+    EXPECT_GT(migrated, 0u) << ranks;
+    SpringsById springs;
+    twice = 0;
+    std::size_t cross = 0, not_own = 0;
+    for (const RankPart& part : split.ranks) {
+      add_springs(part.state, springs, twice);
+      const ParticleStore& p = part.state.particles;
+      const NeighborList& list = part.state.neighbors;
+      for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::uint32_t k = 0; k < list.row_length[i]; ++k) {
+          const std::uint32_t j = list.neighbors[list.slot(i, k)];
+          if (j == i) continue;
+          cross += j >= p.owned();
+          // Listed here: two owned beads, or an owned one below its ghost partner's id.
+          not_own += !(i < p.owned() && (j < p.owned() || p.id[i] < p.id[j]));
+        }
+    }
+    EXPECT_EQ(twice, 0u) << ranks << " ranks: pairs whose spring is on two ranks";
+    EXPECT_EQ(not_own, 0u) << ranks << " ranks";
+    EXPECT_GT(cross, 50u) << ranks << " ranks: pairs listed across a cut";
+    EXPECT_EQ(springs.size(), reference.size()) << ranks;
+    double worst = 0;
+    std::size_t missing = 0;
+    for (const auto& [ids, s] : reference) {
+      const auto it = springs.find(ids);
+      if (it == springs.end()) {
+        ++missing;
+        continue;
+      }
+      worst = std::max(worst, norm(it->second - s));
+    }
+    std::printf("%u ranks: %zu springs (%zu pairs listed across cuts), worst %.3g of the largest\n", ranks,
+                springs.size(), cross, worst / largest);
+    EXPECT_EQ(missing, 0u) << ranks;
+    EXPECT_LE(worst, 1e-9 * largest) << ranks;
   }
 }
 

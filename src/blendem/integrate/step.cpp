@@ -96,9 +96,17 @@ double open_step(const Model& model, State& state) {
 }
 
 void close_step(const Model& model, State& state, double moved) {
+  step_forces(model, state, moved);
+  finish_step(model, state);
+}
+
+void step_forces(const Model& model, State& state, double moved) {
   advance_clock(model, state);
   keep_neighbors(model, state, moved, true);
   compute_forces(model, state);
+}
+
+void finish_step(const Model& model, State& state) {
   note_overlaps(model, state);
   timed(state, kPhaseIntegrate, [&] { kick_and_scan(model, state); });
   checks(model, state);

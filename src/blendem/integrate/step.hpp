@@ -38,6 +38,12 @@ void advance(const Model& model, State& state, std::uint64_t steps);
 // kick, guards). open_step then close_step with its result is step() bit for bit.
 double open_step(const Model& model, State& state);
 void close_step(const Model& model, State& state, double moved);
+// close_step in two, for a caller that acts between the forces and the
+// closing kick (the ranks' return of their ghosts' forces to the owners):
+// step_forces is the clock, the list and the forces; finish_step the kick and
+// the guards.
+void step_forces(const Model& model, State& state, double moved);
+void finish_step(const Model& model, State& state);
 
 // Sets up the workspace of a state whose beads and springs were put
 // together elsewhere (a rank's part of a split state, parallel/), keeping

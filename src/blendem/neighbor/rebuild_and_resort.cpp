@@ -28,7 +28,9 @@ RebuildOutcome maintain_neighbors(ParticleStore& particles, CellGrid& grid, Neig
     outcome.resorted = true;
   }
   if (!carried) collect_springs(list, carry);
-  build_neighbor_list(grid, particles.position, particles.radius, skin, old_index, carry, list, forces_follow);
+  GhostPairs own;  // a rank's part lists its own pairs alone
+  if (particles.ghosts > 0) own = {particles.owned(), particles.id};
+  build_neighbor_list(grid, particles.position, particles.radius, skin, old_index, carry, list, forces_follow, own);
   ++rebuild_count;
   return outcome;
 }

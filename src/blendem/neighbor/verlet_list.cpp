@@ -182,7 +182,7 @@ std::size_t SpringCarry::bytes() const {
 
 void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, std::span<const double> radius,
                          double skin, std::span<const std::uint32_t> old_index, const SpringCarry& carry,
-                         NeighborList& list, bool touching_only) {
+                         NeighborList& list, bool touching_only, const GhostPairs& ghosts) {
   const std::size_t n = positions.size();
   if (n > kTouchBit) throw std::runtime_error("too many particles for the neighbor list (2³¹ at most)");
   list.skin = skin;
@@ -218,17 +218,25 @@ void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, 
     };
     for_each_row(
         grid, positions, radius, skin,
-        [&](std::uint32_t i, const std::uint32_t* row, const std::uint8_t* touch, std::uint32_t length) {
+        [&](std::uint32_t i, const std::uint32_t* row, const std::uint8_t* touch, std::uint32_t found_length) {
           std::vector<std::uint32_t>& mine = local[omp_get_thread_num()].words;
+          // A rank's part lists only its own pairs (GhostPairs); one process all.
+          const bool all = ghosts.owned >= n;
+          auto listed = [&](std::uint32_t q) { return all || ghosts.listed(i, row[q]); };
+          std::uint32_t length = found_length;
+          if (!all) {
+            length = 0;
+            for (std::uint32_t q = 0; q < found_length; ++q) length += listed(q);
+          }
           mine.push_back(i);
           mine.push_back(length);
           // The touching partners first, so that a slice's last columns hold
           // pairs apart, which the kernel may skip (touch_width).
           std::uint32_t touching = 0;
-          for (std::uint32_t q = 0; q < length; ++q)
-            if (touch[q]) mine.push_back(row[q] | kTouchBit), ++touching;
-          for (std::uint32_t q = 0; q < length; ++q)
-            if (!touch[q]) mine.push_back(row[q]);
+          for (std::uint32_t q = 0; q < found_length; ++q)
+            if (touch[q] && listed(q)) mine.push_back(row[q] | kTouchBit), ++touching;
+          for (std::uint32_t q = 0; q < found_length; ++q)
+            if (!touch[q] && listed(q)) mine.push_back(row[q]);
           list.row_length[i] = length;
           list.row_touching[i] = static_cast<std::uint8_t>(std::min<std::uint32_t>(touching, 255));
           if (mine.size() >= 4096) flush(mine);

@@ -181,6 +181,18 @@ struct SpringCarry {
 // Copies the live springs of `list` into `carry`, each pair's once.
 void collect_springs(const NeighborList& list, SpringCarry& carry);
 
+// A rank's part (parallel/): its first `owned` beads are its own, the rest
+// ghosts of other ranks' beads. A pair of an owned bead and a ghost is listed
+// only when the owned bead has the lower id (the ghost's owner lists the
+// others) and a pair of two ghosts not at all, so that each pair's force and
+// history are on one rank alone: the one that owns its lower-id bead.
+// `owned` = SIZE_MAX (the default): one process, every pair listed.
+struct GhostPairs {
+  std::size_t owned = static_cast<std::size_t>(-1);
+  std::span<const std::uint32_t> id;
+  bool listed(std::size_t i, std::size_t j) const { return j < owned || (i < owned && id[i] < id[j]); }
+};
+
 // Builds `list` for `positions` (radius per particle; a pair is listed when the
 // gap is below `skin`), reusing its arrays. The springs of `carry` are carried
 // to the new entries of the same pairs; `old_index[i]` is the index that
@@ -188,9 +200,10 @@ void collect_springs(const NeighborList& list, SpringCarry& carry);
 // were not re-sorted in between). With `touching_only` the caller promises
 // that the next force evaluation is at these positions, which zeroes the
 // springs of the pairs apart: then only touching pairs look theirs up (the
-// kernel's own test, so the results are the same bit for bit).
+// kernel's own test, so the results are the same bit for bit). `ghosts`:
+// which pairs of a rank's part are its own (GhostPairs).
 void build_neighbor_list(const CellGrid& grid, std::span<const Vec3> positions, std::span<const double> radius,
                          double skin, std::span<const std::uint32_t> old_index, const SpringCarry& carry,
-                         NeighborList& list, bool touching_only = false);
+                         NeighborList& list, bool touching_only = false, const GhostPairs& ghosts = {});
 
 }  // namespace blendem

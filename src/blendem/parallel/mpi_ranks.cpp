@@ -92,6 +92,48 @@ void exchange_ghosts(MpiPart& part) {
     }
 }
 
+// The force and torque that this rank's pairs put on its ghosts, to their
+// owners, which add them: from rank 0 up, each rank's in its ghost order
+// (return_ghost_forces's order).
+void return_forces(MpiPart& part) {
+  Timed timed{part.comm_seconds};
+  ParticleStore& p = part.mine.state.particles;
+  const int ranks = part.size;
+  std::vector<std::vector<Vec3>>& out = part.scratch.ghosts_out;
+  std::vector<std::vector<Vec3>>& in = part.scratch.ghosts_in;
+  std::vector<MPI_Request>& requests = part.scratch.requests;
+  out.resize(ranks), in.resize(ranks), requests.clear();
+  for (int q = 0; q < ranks; ++q) {
+    if (part.send_index[q].empty()) continue;
+    in[q].resize(2 * part.send_index[q].size());
+    requests.emplace_back();
+    check(MPI_Irecv(in[q].data(), static_cast<int>(in[q].size() * 3), MPI_DOUBLE, q, 2, part.comm,
+                    &requests.back()),
+          "receiving the ghosts' forces");
+  }
+  for (int q = 0; q < ranks; ++q) {
+    if (part.receive_slots[q].empty()) continue;
+    std::vector<Vec3>& o = out[q];
+    o.clear();
+    for (std::uint32_t l : part.receive_slots[q]) {
+      o.push_back(p.force[l]);
+      o.push_back(p.torque[l]);
+    }
+    part.bytes_sent += o.size() * sizeof(Vec3);
+    requests.emplace_back();
+    check(MPI_Isend(o.data(), static_cast<int>(o.size() * 3), MPI_DOUBLE, q, 2, part.comm, &requests.back()),
+          "sending the ghosts' forces");
+  }
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE),
+        "the return of the ghosts' forces");
+  for (int q = 0; q < ranks; ++q)
+    for (std::size_t k = 0; k < part.send_index[q].size(); ++k) {
+      const std::uint32_t i = part.send_index[q][k];
+      p.force[i] += in[q][2 * k];
+      p.torque[i] += in[q][2 * k + 1];
+    }
+}
+
 // Every rank's records, on every rank (`root` < 0) or on `root` alone (the
 // others get none back).
 std::vector<PartRecords> gather_records(MpiPart& part, int root) {
@@ -170,6 +212,7 @@ MpiPart split_across(const Model& model, const State& whole, MPI_Comm comm) {
 void initialize_across(const Model& model, MpiPart& part) {
   initialize(model, part.mine.state);
   index_sends(part);  // the first build re-sorts
+  return_forces(part);
 }
 
 RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSettings& settings) {
@@ -221,10 +264,13 @@ RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSet
     }
     adopt(model, part.mine.state, !outcome.rebalanced);
   }
+  step_forces(model, part.mine.state, moved);
+  if (outcome.rebuilt) index_sends(part);  // the rebuild may have re-sorted
+  return_forces(part);
   int fault = 0;
   std::string what;
   try {
-    close_step(model, part.mine.state, moved);
+    finish_step(model, part.mine.state);
   } catch (const StepFault& e) {
     fault = 1;
     what = e.what();
@@ -234,7 +280,6 @@ RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSet
     check(MPI_Allreduce(MPI_IN_PLACE, &fault, 1, MPI_INT, MPI_MAX, part.comm), "the guards");
   }
   if (fault) throw StepFault(what.empty() ? "a guard tripped on another rank" : what);
-  if (outcome.rebuilt) index_sends(part);
   return outcome;
 }
 

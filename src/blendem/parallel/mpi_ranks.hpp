@@ -3,15 +3,14 @@
 // BLENDEM_WITH_MPI). Each process holds its rank's part of split_state's
 // split (its own beads, then its ghosts), and the steps are step_ranks's,
 // with MPI carrying what passes between the parts: each step the ghosts'
-// motion from their owners (point to point, one message a neighbouring rank
-// each way) and the largest displacement (all-reduce); at a rebuild every
-// rank's beads with their springs and wall slots to every rank (all-gather),
-// which then cut and split the same whole alike and keep their own part.
-//
-// The all-gather at the rebuilds moves the whole state (some 200 bytes a bead
-// to every rank, every few tens of steps): simple and exactly the in-process
-// split's, and the first thing to replace by moves between neighbouring
-// ranks alone when the ranks are many (docs/SCALING.md).
+// motion from their owners and, after the pair phase, the forces on the
+// ghosts back to their owners (point to point, one message a neighbouring
+// rank each way, each time), and the largest displacement (all-reduce). At a
+// rebuild the beads that left a rank's box go to their new owners with their
+// wall slots and the springs of the pairs they evaluate, and each rank sends
+// its neighbours their new ghosts (mpi_rebuild.cpp); only when the counts
+// have drifted apart (RankStepSettings) does the whole go through every rank
+// (all-gather), which then cut and split it alike and keep their own part.
 #include <mpi.h>
 
 #include <cstdint>

@@ -44,12 +44,10 @@ void move_bead(ParticleStore& p, std::size_t from, std::size_t to) {
 }  // namespace
 
 // A rebuild with the cut kept: the beads that left this rank's box go to the
-// ranks that now own them with their wall slots and the springs of their
-// pairs (this rank's list holds them from their side); every rank then sends
-// each other rank its beads within the halo of that rank's box as ghosts. The
-// springs of the new part are this rank's own where it held the pair, the
-// migrants' where they came with them. Only messages between ranks whose
-// boxes meet carry anything.
+// ranks that now own them with their wall slots and the springs of the pairs
+// whose lower-id bead they are (the pairs they evaluate: GhostPairs); every
+// rank then sends each other rank its beads within the halo of that rank's
+// box as ghosts. Only messages between ranks whose boxes meet carry anything.
 void rebuild_locally(const Model& model, MpiPart& part) {
   State& st = part.mine.state;
   ParticleStore& p = st.particles;
@@ -74,12 +72,12 @@ void rebuild_locally(const Model& model, MpiPart& part) {
       ++kept;
     }
   }
-  // Each migrant's pairs go with it (this rank held them from its side).
+  // A pair's spring is kept by the owner of its lower-id bead (GhostPairs):
+  // it goes with that bead, and stays when only the other one leaves.
   std::vector<std::vector<PairRecord>> leaving_pairs(ranks);
   for (const PairRecord& q : x.springs) {
-    const int da = q.a <= top ? x.destination[q.a] : -1, db = q.b <= top ? x.destination[q.b] : -1;
-    if (da >= 0) leaving_pairs[da].push_back(q);
-    if (db >= 0 && db != da) leaving_pairs[db].push_back(q);
+    const int to = x.destination[std::min(q.a, q.b)];
+    if (to >= 0) leaving_pairs[to].push_back(q);
   }
   std::vector<std::vector<char>> out(ranks);
   for (int q = 0; q < ranks; ++q) {
@@ -142,15 +140,14 @@ void rebuild_locally(const Model& model, MpiPart& part) {
   for (std::uint32_t id : p.id) top = std::max(top, id);
   x.local.assign(top + 1, 0xFFFFFFFFu);
   for (std::size_t l = 0; l < n; ++l) x.local[p.id[l]] = static_cast<std::uint32_t>(l);
-  // Springs: the arrivals' for their pairs, this rank's own for the rest,
-  // into the carry that the next rebuild takes them from.
+  // Springs: those that came with the arrivals, and this rank's own whose
+  // lower-id bead stayed, into the carry that the next rebuild takes them from.
   x.pairs.clear();
-  auto add = [&](const PairRecord& q, bool only_if_stayed) {
+  auto add = [&](const PairRecord& q, bool own) {
     if (q.a > top || q.b > top) return;
     const std::uint32_t la = x.local[q.a], lb = x.local[q.b];
-    if (la == 0xFFFFFFFFu || lb == 0xFFFFFFFFu) return;
-    // A pair of an arrival is the arrival's old owner's.
-    if (only_if_stayed && ((la >= kept && la < owned_now) || (lb >= kept && lb < owned_now))) return;
+    if (la == 0xFFFFFFFFu || lb == 0xFFFFFFFFu) return;  // the other bead out of reach now: the pair has opened
+    if (own && x.destination[std::min(q.a, q.b)] >= 0) return;  // it left with its bead
     if (la < lb)
       x.pairs.push_back({la, lb, q.spring, q.rolling});
     else

@@ -49,10 +49,12 @@ std::uint32_t largest_id(const std::vector<std::uint32_t>& ids) {
   return ids.empty() ? 0 : *std::max_element(ids.begin(), ids.end());
 }
 
-// The pairs in contact that this part counts for the whole: those of two
-// owned beads, and of an owned bead and a ghost where the owned one has the
-// lower id (the ghost's owner counts the others). The list's rows of owned
-// beads list every pair with one (a ghost comes after them).
+// The pairs in contact that this part counts for the whole: those it lists,
+// its own (GhostPairs: of two owned beads, and of an owned bead and a ghost
+// where the owned one has the lower id; the ghost's owner counts the others),
+// all in its owned beads' rows (a ghost comes after them). Counted from the
+// list, so that a part just split (whose diagnostics are the whole's) counts
+// its own.
 std::uint64_t owned_contacts(const State& part) {
   const ParticleStore& p = part.particles;
   const NeighborList& list = part.neighbors;
@@ -64,7 +66,7 @@ std::uint64_t owned_contacts(const State& part) {
       if (j == i) continue;  // padding
       const double reach = p.radius[i] + p.radius[j];
       if (norm2(p.position[j] - p.position[i]) >= reach * reach) continue;
-      count += j < p.owned() || p.id[i] < p.id[j];
+      count += j < p.owned() || p.id[i] < p.id[j];  // a list laid by hand may hold the others' pairs
     }
   return count;
 }
@@ -159,10 +161,13 @@ SplitState split_state(const Model& model, const State& whole, const Decompositi
       if (l < owned) p.set_wall_slots(l, all.wall_slots_of(members[l]), all.wall_rolling_of(members[l]));
     }
     p.ghosts = members.size() - owned;
+    // The springs of the pairs this rank evaluates: those whose lower-id
+    // bead it owns (GhostPairs), so that each pair's history is in one place.
     std::vector<LocalPair> pairs;
     for_each_carried(carry, [&](std::uint32_t i, std::uint32_t j, Vec3 spring, Vec3 rolling) {
       const std::uint32_t li = local_of[i], lj = local_of[j];
       if (li == kAbsent || lj == kAbsent) return;
+      if ((all.id[i] < all.id[j] ? li : lj) >= owned) return;
       if (li < lj)
         pairs.push_back({li, lj, spring, rolling});
       else
@@ -257,7 +262,7 @@ State whole_of(const std::vector<PartRecords>& parts) {
   whole.time = head.time;
   whole.step = head.step;
   whole.rebuilds = head.rebuilds;
-  // The counts summed, the extremes taken (a pair across two ranks is counted on both).
+  // The counts summed (each pair is counted by the rank that evaluates it), the extremes taken.
   whole.diagnostics = head.diagnostics;
   for (std::size_t r = 1; r < parts.size(); ++r) {
     const StepDiagnostics& d = parts[r].header.diagnostics;
@@ -308,6 +313,20 @@ void link_ghosts(SplitState& split) {
       if (rank_of[id] == kAbsent) throw std::logic_error("link_ghosts: a ghost that no rank owns");
       part.ghost_rank[g] = rank_of[id];
       part.ghost_index[g] = index_of[id];
+    }
+  }
+}
+
+void return_ghost_forces(SplitState& split) {
+  // Owner by owner, in the order MPI's ranks add them (from rank 0 up, each
+  // rank's ghosts in its order), so that the sums are the same as theirs.
+  for (RankPart& part : split.ranks) {
+    const ParticleStore& p = part.state.particles;
+    for (std::size_t g = 0; g < p.ghosts; ++g) {
+      ParticleStore& to = split.ranks[part.ghost_rank[g]].state.particles;
+      const std::size_t i = part.ghost_index[g], l = p.owned() + g;
+      to.force[i] += p.force[l];
+      to.torque[i] += p.torque[l];
     }
   }
 }

@@ -6,10 +6,12 @@
 // exchange, played out over States in memory, so that the decomposition is
 // tested against one process on one machine before any message is sent.
 //
-// Each rank computes the whole force on each of its beads (the pairs with a
-// ghost are evaluated on both sides, and no force goes back to an owner):
-// a rank's own beads come out as in one process to round-off (the sums in
-// another order), and a step needs one exchange, the ghosts' motion.
+// Each pair is evaluated on one rank alone, the one that owns its lower-id
+// bead, which keeps its history (GhostPairs, neighbor/verlet_list.hpp): the
+// reactions on a ghost go back to its owner, which adds them. A rank's own
+// beads come out as in one process to round-off (the sums in another order),
+// and a step needs two exchanges between neighbouring ranks: the ghosts'
+// motion after the drift, their forces after the pair phase.
 #include <cstdint>
 #include <vector>
 
@@ -40,8 +42,8 @@ Box split_domain(const Model& model, const ParticleStore& particles);
 
 // Splits `whole` (one process's state, without ghosts) by `cut`: each rank's
 // owned beads in `whole`'s order, then its ghosts in `whole`'s order, with the
-// springs of every pair whose two beads it holds and its owned beads' wall
-// slots. The ranks' States keep `whole`'s clock and counters and are not
+// springs of the pairs it evaluates (its own: GhostPairs) and its owned beads'
+// wall slots. The ranks' States keep `whole`'s clock and counters and are not
 // initialized (initialize them, or adopt them in the middle of a step).
 SplitState split_state(const Model& model, const State& whole, const Decomposition& cut);
 // The same, cut by bead counts into `ranks` boxes.
@@ -113,8 +115,12 @@ State gather_state(const SplitState& split);
 // lists were rebuilt (a re-sort moves the owned beads).
 void link_ghosts(SplitState& split);
 
-// Copies each ghost's position, velocity and spin from its owner: the one
+// Copies each ghost's position, velocity and spin from its owner: the first
 // exchange of a step, between the drift and the forces.
 void refresh_ghosts(SplitState& split);
+
+// Adds the force and torque that each rank's pairs put on its ghosts to their
+// owners' beads: the second exchange, between the forces and the closing kick.
+void return_ghost_forces(SplitState& split);
 
 }  // namespace blendem

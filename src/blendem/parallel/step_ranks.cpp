@@ -10,6 +10,7 @@ namespace blendem {
 void initialize_ranks(const Model& model, SplitState& split) {
   for (RankPart& part : split.ranks) initialize(model, part.state);
   link_ghosts(split);  // the first build re-sorts
+  return_ghost_forces(split);
 }
 
 RankStepOutcome step_ranks(const Model& model, SplitState& split, const RankStepSettings& settings) {
@@ -37,8 +38,10 @@ RankStepOutcome step_ranks(const Model& model, SplitState& split, const RankStep
     for (RankPart& part : split.ranks) adopt(model, part.state);
     outcome.rebuilt = true;
   }
-  for (RankPart& part : split.ranks) close_step(model, part.state, moved);
+  for (RankPart& part : split.ranks) step_forces(model, part.state, moved);
   if (outcome.rebuilt) link_ghosts(split);  // the rebuild may have re-sorted
+  return_ghost_forces(split);
+  for (RankPart& part : split.ranks) finish_step(model, part.state);
   return outcome;
 }
 

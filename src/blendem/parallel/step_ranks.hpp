@@ -4,7 +4,8 @@
 // rebuilt on every rank together when a bead of any rank has moved far enough
 // (then the beads migrate to the ranks whose boxes hold them, with their
 // springs and wall slots, and the ghosts are taken afresh; the cuts are made
-// again when the counts have drifted apart), the forces, the closing half kick.
+// again when the counts have drifted apart), the forces, the ghosts' forces
+// back to their owners, the closing half kick.
 #include <cstddef>
 
 #include "blendem/parallel/split_state.hpp"
