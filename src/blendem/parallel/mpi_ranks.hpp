@@ -42,11 +42,11 @@ struct MpiPart {
   struct Scratch {
     std::vector<std::vector<Vec3>> ghosts_out, ghosts_in;  // per rank: the ghosts' motion
     std::vector<MPI_Request> requests;
-    SpringCarry carry;
-    std::vector<PairRecord> springs;
-    std::vector<LocalPair> pairs;
-    std::vector<std::int32_t> destination;
-    std::vector<std::uint32_t> local;
+    SpringCarry carry;                      // the live springs before a rebuild, by the old indices
+    std::vector<std::uint32_t> old_id;      // the ids those indices had
+    std::vector<std::int32_t> destination;  // by id: the rank an own bead leaves for, or −1
+    std::vector<std::uint32_t> local;       // by id: a bead's index after the rebuild
+    std::vector<std::uint32_t> next;        // per row: the next place in the new carry
   } scratch;
 };
 

@@ -55,7 +55,10 @@ void rebuild_locally(const Model& model, MpiPart& part) {
   const int ranks = part.size;
   const std::size_t owned = p.owned();
   const double halo = halo_of(model, p);
-  live_pairs(st, x.carry, x.springs);  // by ids, from their rows' side
+  // The live springs by the old local indices, each pair from its row's
+  // side; the ids those indices had (the part is laid out afresh in place).
+  collect_springs(st.neighbors, x.carry);
+  x.old_id.assign(p.id.begin(), p.id.end());
   std::uint32_t top = 0;
   for (std::uint32_t id : p.id) top = std::max(top, id);
   x.destination.assign(top + 1, -1);
@@ -75,10 +78,17 @@ void rebuild_locally(const Model& model, MpiPart& part) {
   // A pair's spring is kept by the owner of its lower-id bead (GhostPairs):
   // it goes with that bead, and stays when only the other one leaves.
   std::vector<std::vector<PairRecord>> leaving_pairs(ranks);
-  for (const PairRecord& q : x.springs) {
-    const int to = x.destination[std::min(q.a, q.b)];
-    if (to >= 0) leaving_pairs[to].push_back(q);
-  }
+  const bool with_rolling = st.neighbors.history_width == kRollingHistory;
+  const SpringCarry& was = x.carry;
+  auto rolling_of = [&](std::uint32_t k) { return with_rolling ? was.rolling[k] : Vec3{}; };
+  auto lower_left = [&](std::uint32_t i, std::uint32_t k) {
+    return x.destination[std::min(x.old_id[i], x.old_id[was.partner[k]])];
+  };
+  if (!was.offsets.empty())
+    for (std::uint32_t i = 0; i + 1 < was.offsets.size(); ++i)
+      for (std::uint32_t k = was.offsets[i]; k < was.offsets[i + 1]; ++k)
+        if (const int to = lower_left(i, k); to >= 0)
+          leaving_pairs[to].push_back({x.old_id[i], x.old_id[was.partner[k]], was.spring[k], rolling_of(k)});
   std::vector<std::vector<char>> out(ranks);
   for (int q = 0; q < ranks; ++q) {
     put_records(out[q], leaving[q]);
@@ -140,37 +150,53 @@ void rebuild_locally(const Model& model, MpiPart& part) {
   for (std::uint32_t id : p.id) top = std::max(top, id);
   x.local.assign(top + 1, 0xFFFFFFFFu);
   for (std::size_t l = 0; l < n; ++l) x.local[p.id[l]] = static_cast<std::uint32_t>(l);
-  // Springs: those that came with the arrivals, and this rank's own whose
-  // lower-id bead stayed, into the carry that the next rebuild takes them from.
-  x.pairs.clear();
-  auto add = [&](const PairRecord& q, bool own) {
-    if (q.a > top || q.b > top) return;
-    const std::uint32_t la = x.local[q.a], lb = x.local[q.b];
-    if (la == 0xFFFFFFFFu || lb == 0xFFFFFFFFu) return;  // the other bead out of reach now: the pair has opened
-    if (own && x.destination[std::min(q.a, q.b)] >= 0) return;  // it left with its bead
-    if (la < lb)
-      x.pairs.push_back({la, lb, q.spring, q.rolling});
-    else
-      x.pairs.push_back({lb, la, mirrored(q.spring), mirrored(q.rolling)});
-  };
-  for (const PairRecord& q : arrived_pairs) add(q, false);
-  for (const PairRecord& q : x.springs) add(q, true);
-  // Row by row (a counting sort: within a row the carry is searched, in any order).
+  // Springs: this rank's own whose lower-id bead stayed (from the old
+  // carry, by the old indices' ids) and those that came with the arrivals,
+  // into the carry that the next rebuild takes them from, row by row (a
+  // counting sort, in two passes over both: within a row the carry is
+  // searched, in any order). A pair whose other bead is out of reach now has opened.
+  constexpr std::uint32_t kGone = 0xFFFFFFFFu;
+  auto now_of_old = [&](std::uint32_t old) { return x.local[x.old_id[old]]; };
+  auto now_of_id = [&](std::uint32_t id) { return id <= top ? x.local[id] : kGone; };
   SpringCarry& carry = st.work.spring_carry;
-  const bool with_rolling = st.neighbors.history_width == kRollingHistory;
   carry.offsets.assign(n + 1, 0);
-  for (const LocalPair& q : x.pairs) ++carry.offsets[q.row + 1];
+  // Calls place(row, partner, spring, rolling) for every pair kept, in the new indices.
+  auto each_kept = [&](auto place) {
+    if (!was.offsets.empty())
+      for (std::uint32_t i = 0; i + 1 < was.offsets.size(); ++i)
+        for (std::uint32_t k = was.offsets[i]; k < was.offsets[i + 1]; ++k) {
+          if (lower_left(i, k) >= 0) continue;  // it left with its bead
+          const std::uint32_t a = now_of_old(i), b = now_of_old(was.partner[k]);
+          if (a == kGone || b == kGone) continue;
+          if (a < b)
+            place(a, b, was.spring[k], rolling_of(k));
+          else
+            place(b, a, mirrored(was.spring[k]), mirrored(rolling_of(k)));
+        }
+    for (const PairRecord& q : arrived_pairs) {
+      const std::uint32_t a = now_of_id(q.a), b = now_of_id(q.b);
+      if (a == kGone || b == kGone) continue;
+      if (a < b)
+        place(a, b, q.spring, q.rolling);
+      else
+        place(b, a, mirrored(q.spring), mirrored(q.rolling));
+    }
+  };
+  each_kept([&](std::uint32_t row, std::uint32_t, Vec3, Vec3) { ++carry.offsets[row + 1]; });
   for (std::size_t i = 0; i < n; ++i) carry.offsets[i + 1] += carry.offsets[i];
-  carry.partner.resize(x.pairs.size());
-  carry.spring.resize(x.pairs.size());
-  carry.rolling.resize(with_rolling ? x.pairs.size() : 0);
-  x.local.assign(carry.offsets.begin(), carry.offsets.end() - 1);  // each row's next place
-  for (const LocalPair& q : x.pairs) {
-    const std::uint32_t at = x.local[q.row]++;
-    carry.partner[at] = q.partner;
-    carry.spring[at] = q.spring;
-    if (with_rolling) carry.rolling[at] = q.rolling;
-  }
+  const std::size_t kept_pairs = carry.offsets[n];
+  x.next.assign(carry.offsets.begin(), carry.offsets.end() - 1);  // each row's next place
+  // The old carry is read until the last pair is placed: the new one is the
+  // workspace's own, never x.carry.
+  carry.partner.resize(kept_pairs);
+  carry.spring.resize(kept_pairs);
+  carry.rolling.resize(with_rolling ? kept_pairs : 0);
+  each_kept([&](std::uint32_t row, std::uint32_t partner, Vec3 spring, Vec3 rolling) {
+    const std::uint32_t at = x.next[row]++;
+    carry.partner[at] = partner;
+    carry.spring[at] = spring;
+    if (with_rolling) carry.rolling[at] = rolling;
+  });
   part.mine.ghost_rank = ghost_from;
   part.mine.ghost_index.clear();  // the ghosts come by their owners' send lists
   part.receive_slots.assign(ranks, {});
