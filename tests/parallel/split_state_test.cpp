@@ -179,7 +179,7 @@ void add_springs(const State& s, SpringsById& out, std::size_t& twice) {
   }
 }
 
-// A pair's history in one place (the rank that owns its lower-id bead, which
+// A pair's history in one place (the rank that owns its keeper, which
 // alone evaluates it): after a few hundred steps of migration, no pair is
 // listed on two ranks, none of two ghosts, and the ranks' springs together
 // are one process's, to round-off.
@@ -213,7 +213,7 @@ TEST(SplitState, EachPairsHistoryLivesOnOneRankAlone) {
           if (j == i) continue;
           cross += j >= p.owned();
           // Listed here: two owned beads, or an owned one below its ghost partner's id.
-          not_own += !(i < p.owned() && (j < p.owned() || p.id[i] < p.id[j]));
+          not_own += !(i < p.owned() && (j < p.owned() || pair_keeper(p.id[i], p.id[j]) == p.id[i]));
         }
     }
     EXPECT_EQ(twice, 0u) << ranks << " ranks: pairs whose spring is on two ranks";

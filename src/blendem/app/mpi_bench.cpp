@@ -70,6 +70,8 @@ int bench_ranks(const BenchOptions& options, int rank, int ranks) {
   const ParticleStore& p = part.mine.state.particles;
   const auto owned = on_root<double>(static_cast<double>(p.owned()), MPI_DOUBLE);
   const auto ghosts = on_root<double>(static_cast<double>(p.ghosts), MPI_DOUBLE);
+  // The pairs each rank evaluates (its list's), the measure of its share of the pair phase.
+  const auto pairs = on_root<double>(static_cast<double>(part.mine.state.neighbors.entry_count()), MPI_DOUBLE);
   const auto sent = on_root<double>(static_cast<double>(part.bytes_sent) / options.steps, MPI_DOUBLE);
   const auto comm = on_root<double>(part.comm_seconds / options.steps, MPI_DOUBLE);
   const auto resplit = on_root<double>(part.resplit_seconds / options.steps, MPI_DOUBLE);
@@ -83,14 +85,17 @@ int bench_ranks(const BenchOptions& options, int rank, int ranks) {
   std::printf("  imbalance             %.3f (the most beads a rank over the mean)\n", most / (n / ranks));
   std::printf("  list rebuilds         %llu (each: beads to the ranks whose boxes they entered, the ghosts afresh)\n",
               static_cast<unsigned long long>(part.rebuilds));
-  std::printf("  per rank: beads, ghosts, bytes sent a step, s a step in MPI (waits included), s a step re-splitting\n");
+  std::printf("  per rank: beads, ghosts, pairs listed, bytes sent a step, s a step in MPI (waits included), s a step "
+              "re-splitting\n");
   nlohmann::json out = {{"version", kVersion},     {"particles", n},          {"steps", options.steps},
                         {"ranks", ranks},          {"threads", threads},      {"particle_steps_per_s", rate},
                         {"imbalance", most / (n / ranks)}, {"rebuilds", part.rebuilds}};
   for (int r = 0; r < ranks; ++r) {
-    std::printf("    rank %3d  %8.0f  %7.0f  %10.0f  %.3g  %.3g\n", r, owned[r], ghosts[r], sent[r], comm[r], resplit[r]);
+    std::printf("    rank %3d  %8.0f  %7.0f  %9.0f  %10.0f  %.3g  %.3g\n", r, owned[r], ghosts[r], pairs[r], sent[r],
+                comm[r], resplit[r]);
     out["per_rank"].push_back({{"beads", owned[r]},
                                {"ghosts", ghosts[r]},
+                               {"pairs_listed", pairs[r]},
                                {"bytes_sent_per_step", sent[r]},
                                {"mpi_seconds_per_step", comm[r]},
                                {"resplit_seconds_per_step", resplit[r]}});

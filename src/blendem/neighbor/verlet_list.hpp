@@ -181,16 +181,32 @@ struct SpringCarry {
 // Copies the live springs of `list` into `carry`, each pair's once.
 void collect_springs(const NeighborList& list, SpringCarry& carry);
 
+// Of a pair of beads (by id), the one whose rank evaluates the pair and keeps
+// its history when the two are on different ranks: one of the two by a hash
+// of both ids (the same whichever side asks), so that the pairs across a cut
+// fall to either side about evenly. (The lower id instead gave every pair of a
+// cut across the order of the ids to one side: the lattice-filled beds' ids
+// rise along the cut's axis: on the 100 000 bed at 2 ranks the cut's 5 000
+// pairs all went to rank 0, which listed 7.2% more pairs than rank 1; 4.6%
+// with the hash, the rest the bed's own.)
+BLENDEM_HD inline std::uint32_t pair_keeper(std::uint32_t a, std::uint32_t b) {
+  const std::uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
+  const std::uint64_t h = ((static_cast<std::uint64_t>(lo) << 32) | hi) * 0x9E3779B97F4A7C15ull;
+  return (h >> 63) != 0 ? hi : lo;
+}
+
 // A rank's part (parallel/): its first `owned` beads are its own, the rest
 // ghosts of other ranks' beads. A pair of an owned bead and a ghost is listed
-// only when the owned bead has the lower id (the ghost's owner lists the
+// only when the owned bead is the pair's keeper (the ghost's owner lists the
 // others) and a pair of two ghosts not at all, so that each pair's force and
-// history are on one rank alone: the one that owns its lower-id bead.
+// history are on one rank alone: the one that owns its keeper.
 // `owned` = SIZE_MAX (the default): one process, every pair listed.
 struct GhostPairs {
   std::size_t owned = static_cast<std::size_t>(-1);
   std::span<const std::uint32_t> id;
-  bool listed(std::size_t i, std::size_t j) const { return j < owned || (i < owned && id[i] < id[j]); }
+  bool listed(std::size_t i, std::size_t j) const {
+    return j < owned || (i < owned && pair_keeper(id[i], id[j]) == id[i]);
+  }
 };
 
 // Builds `list` for `positions` (radius per particle; a pair is listed when the

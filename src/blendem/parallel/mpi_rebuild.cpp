@@ -45,7 +45,7 @@ void move_bead(ParticleStore& p, std::size_t from, std::size_t to) {
 
 // A rebuild with the cut kept: the beads that left this rank's box go to the
 // ranks that now own them with their wall slots and the springs of the pairs
-// whose lower-id bead they are (the pairs they evaluate: GhostPairs); every
+// whose keeper they are (the pairs they evaluate: GhostPairs); every
 // rank then sends each other rank its beads within the halo of that rank's
 // box as ghosts. Only messages between ranks whose boxes meet carry anything.
 void rebuild_locally(const Model& model, MpiPart& part) {
@@ -75,14 +75,14 @@ void rebuild_locally(const Model& model, MpiPart& part) {
       ++kept;
     }
   }
-  // A pair's spring is kept by the owner of its lower-id bead (GhostPairs):
+  // A pair's spring is kept by the owner of its keeper (GhostPairs):
   // it goes with that bead, and stays when only the other one leaves.
   std::vector<std::vector<PairRecord>> leaving_pairs(ranks);
   const bool with_rolling = st.neighbors.history_width == kRollingHistory;
   const SpringCarry& was = x.carry;
   auto rolling_of = [&](std::uint32_t k) { return with_rolling ? was.rolling[k] : Vec3{}; };
   auto lower_left = [&](std::uint32_t i, std::uint32_t k) {
-    return x.destination[std::min(x.old_id[i], x.old_id[was.partner[k]])];
+    return x.destination[pair_keeper(x.old_id[i], x.old_id[was.partner[k]])];
   };
   if (!was.offsets.empty())
     for (std::uint32_t i = 0; i + 1 < was.offsets.size(); ++i)
@@ -150,7 +150,7 @@ void rebuild_locally(const Model& model, MpiPart& part) {
   for (std::uint32_t id : p.id) top = std::max(top, id);
   x.local.assign(top + 1, 0xFFFFFFFFu);
   for (std::size_t l = 0; l < n; ++l) x.local[p.id[l]] = static_cast<std::uint32_t>(l);
-  // Springs: this rank's own whose lower-id bead stayed (from the old
+  // Springs: this rank's own whose keeper stayed (from the old
   // carry, by the old indices' ids) and those that came with the arrivals,
   // into the carry that the next rebuild takes them from, row by row (a
   // counting sort, in two passes over both: within a row the carry is

@@ -51,7 +51,7 @@ std::uint32_t largest_id(const std::vector<std::uint32_t>& ids) {
 
 // The pairs in contact that this part counts for the whole: those it lists,
 // its own (GhostPairs: of two owned beads, and of an owned bead and a ghost
-// where the owned one has the lower id; the ghost's owner counts the others),
+// where the owned one is the pair's keeper; the ghost's owner counts the others),
 // all in its owned beads' rows (a ghost comes after them). Counted from the
 // list, so that a part just split (whose diagnostics are the whole's) counts
 // its own.
@@ -66,7 +66,7 @@ std::uint64_t owned_contacts(const State& part) {
       if (j == i) continue;  // padding
       const double reach = p.radius[i] + p.radius[j];
       if (norm2(p.position[j] - p.position[i]) >= reach * reach) continue;
-      count += j < p.owned() || p.id[i] < p.id[j];  // a list laid by hand may hold the others' pairs
+      count += j < p.owned() || pair_keeper(p.id[i], p.id[j]) == p.id[i];  // a list laid by hand may hold others'
     }
   return count;
 }
@@ -161,13 +161,13 @@ SplitState split_state(const Model& model, const State& whole, const Decompositi
       if (l < owned) p.set_wall_slots(l, all.wall_slots_of(members[l]), all.wall_rolling_of(members[l]));
     }
     p.ghosts = members.size() - owned;
-    // The springs of the pairs this rank evaluates: those whose lower-id
-    // bead it owns (GhostPairs), so that each pair's history is in one place.
+    // The springs of the pairs this rank evaluates: those whose keeper it
+    // owns (GhostPairs), so that each pair's history is in one place.
     std::vector<LocalPair> pairs;
     for_each_carried(carry, [&](std::uint32_t i, std::uint32_t j, Vec3 spring, Vec3 rolling) {
       const std::uint32_t li = local_of[i], lj = local_of[j];
       if (li == kAbsent || lj == kAbsent) return;
-      if ((all.id[i] < all.id[j] ? li : lj) >= owned) return;
+      if ((pair_keeper(all.id[i], all.id[j]) == all.id[i] ? li : lj) >= owned) return;
       if (li < lj)
         pairs.push_back({li, lj, spring, rolling});
       else
@@ -201,17 +201,12 @@ PartRecords records_of(const State& part) {
   out.loads = part.loads;
   out.beads.resize(p.owned());
   for (std::size_t l = 0; l < p.owned(); ++l) out.beads[l] = bead_record(p, l, true);
-  // The pairs this rank keeps: those whose lower-id bead it owns.
+  // The pairs this rank keeps: those whose keeper it owns (GhostPairs).
   SpringCarry carry;
   collect_springs(part.neighbors, carry);
   for_each_carried(carry, [&](std::uint32_t li, std::uint32_t lj, Vec3 spring, Vec3 rolling) {
-    const bool i_lower = p.id[li] < p.id[lj];
-    const std::uint32_t lower = i_lower ? li : lj;
-    if (lower >= p.owned()) return;
-    if (i_lower)
-      out.pairs.push_back({p.id[li], p.id[lj], spring, rolling});
-    else
-      out.pairs.push_back({p.id[lj], p.id[li], mirrored(spring), mirrored(rolling)});
+    const std::uint32_t keeper = pair_keeper(p.id[li], p.id[lj]) == p.id[li] ? li : lj;
+    if (keeper < p.owned()) out.pairs.push_back({p.id[li], p.id[lj], spring, rolling});
   });
   return out;
 }

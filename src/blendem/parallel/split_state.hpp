@@ -6,8 +6,8 @@
 // exchange, played out over States in memory, so that the decomposition is
 // tested against one process on one machine before any message is sent.
 //
-// Each pair is evaluated on one rank alone, the one that owns its lower-id
-// bead, which keeps its history (GhostPairs, neighbor/verlet_list.hpp): the
+// Each pair is evaluated on one rank alone, the one that owns its keeper
+// (pair_keeper: one of its two beads, by their ids), which keeps its history (GhostPairs, neighbor/verlet_list.hpp): the
 // reactions on a ghost go back to its owner, which adds them. A rank's own
 // beads come out as in one process to round-off (the sums in another order),
 // and a step needs two exchanges between neighbouring ranks: the ghosts'
@@ -51,7 +51,7 @@ SplitState split_state(const Model& model, const State& whole, unsigned ranks);
 
 // One rank's part as plain records (trivially copyable, so that MPI moves
 // them as bytes): its owned beads with their wall slots, and the springs of
-// the pairs it keeps, each pair's on the rank that owns its lower-id bead.
+// the pairs it keeps, each pair's on the rank that owns its keeper.
 struct BeadRecord {
   std::uint32_t id = 0;
   std::uint16_t type = 0;
