@@ -60,6 +60,7 @@ int bench_ranks(const BenchOptions& options, int rank, int ranks) {
   initialize_across(bed.model, part);
   for (int s = 0; s < 10; ++s) step_across(bed.model, part);
   part.bytes_sent = 0, part.comm_seconds = part.resplit_seconds = 0, part.rebuilds = 0;
+  part.mine.state.work.timers = PhaseTimers{};
   MPI_Barrier(MPI_COMM_WORLD);
   const auto start = std::chrono::steady_clock::now();
   for (int s = 0; s < options.steps; ++s) step_across(bed.model, part);
@@ -75,6 +76,10 @@ int bench_ranks(const BenchOptions& options, int rank, int ranks) {
   const auto sent = on_root<double>(static_cast<double>(part.bytes_sent) / options.steps, MPI_DOUBLE);
   const auto comm = on_root<double>(part.comm_seconds / options.steps, MPI_DOUBLE);
   const auto resplit = on_root<double>(part.resplit_seconds / options.steps, MPI_DOUBLE);
+  // Each rank's own work a step, phase by phase: where an imbalance between them comes from.
+  std::vector<std::vector<double>> phases;
+  for (int k = 0; k < kPhaseCount; ++k)
+    phases.push_back(on_root<double>(part.mine.state.work.timers.seconds[k] / options.steps, MPI_DOUBLE));
   if (rank != 0) return kExitOk;
   double most = 0;
   for (double o : owned) most = std::max(most, o);
@@ -93,12 +98,23 @@ int bench_ranks(const BenchOptions& options, int rank, int ranks) {
   for (int r = 0; r < ranks; ++r) {
     std::printf("    rank %3d  %8.0f  %7.0f  %9.0f  %10.0f  %.3g  %.3g\n", r, owned[r], ghosts[r], pairs[r], sent[r],
                 comm[r], resplit[r]);
+    nlohmann::json by_phase;
+    for (int k = 0; k < kPhaseCount; ++k) by_phase[kPhaseNames[k]] = phases[k][r];
     out["per_rank"].push_back({{"beads", owned[r]},
+                               {"phase_seconds_per_step", by_phase},
                                {"ghosts", ghosts[r]},
                                {"pairs_listed", pairs[r]},
                                {"bytes_sent_per_step", sent[r]},
                                {"mpi_seconds_per_step", comm[r]},
                                {"resplit_seconds_per_step", resplit[r]}});
+  }
+  std::printf("  per rank, s a step:");
+  for (int k = 0; k < kPhaseCount; ++k) std::printf("%s%s", k ? ", " : " ", kPhaseNames[k]);
+  std::printf("\n");
+  for (int r = 0; r < ranks; ++r) {
+    std::printf("    rank %3d ", r);
+    for (int k = 0; k < kPhaseCount; ++k) std::printf(" %9.3g", phases[k][r]);
+    std::printf("\n");
   }
   return options.json_file.empty() ? kExitOk : write_json_file(options.json_file, out);
 }
