@@ -177,13 +177,14 @@ check(r.returncode == 0 and summary.get("status") == "finished",
 bench_json = os.path.join(work, "bench.json")
 r = blendem("bench", "-n", "2000", "-s", "30", "-t", "1", "--cache", os.path.join(work, "cache"), "--json", bench_json,
             ranks=2)
-check(r.returncode == 0 and "2 ranks × 1 threads" in r.stdout and r.stdout.count("    rank ") == 2,
+check(r.returncode == 0 and "2 ranks × 1 threads" in r.stdout and r.stdout.count("    rank ") == 4,  # two tables
       f"bench under mpirun: exit {r.returncode}, {r.stdout[-400:]} {r.stderr[-300:]}")
 if r.returncode == 0:
     b = json.load(open(bench_json))
     ranks_seen = b["per_rank"]
     check(b["ranks"] == 2 and len(ranks_seen) == 2 and sum(x["beads"] for x in ranks_seen) == b["particles"] and
-          all(x["ghosts"] > 0 and x["bytes_sent_per_step"] > 0 for x in ranks_seen),
+          all(x["ghosts"] > 0 and x["bytes_sent_per_step"] > 0 and x["pairs_listed"] > 0 and
+              x["phase_seconds_per_step"]["particle-particle forces"] > 0 for x in ranks_seen),
           f"bench under mpirun: the JSON {b}")
 r = blendem("study", case, ranks=2)
 lines = [l for l in r.stderr.splitlines() if l.startswith("blendem: error")]
