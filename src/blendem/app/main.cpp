@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
       "other processes ran on them, and the figures are not the machine's; it warns), bytes and contacts per\n"
       "particle, the time of each phase of the step, and of one analysis (mixing indices and surface field)\n"
       "and one VTK snapshot of the beads. Under `mpirun -np N` (a build with MPI): the bed or mixer across the\n"
-      "ranks, with each rank's beads, ghosts, bytes sent a step and time in MPI.");
+      "ranks, with each rank's beads, ghosts, pairs, bytes sent a step, time in MPI and phases.");
   bench_cmd->add_option("--case", bench.bench_case,
                         "bed: the settled box of issue 6 (default); mixer: the reference ribbon mixer (SPEC §4,\n"
                         "SDF walls) filled with Table 1 beads and settled once (cached), the blade at 60 rpm")

@@ -1,6 +1,6 @@
 // `mpirun -np N blendem bench`: the built-in bed or mixer stepped across the
 // ranks (parallel/mpi_ranks.hpp), its rate beside each rank's beads, ghosts,
-// bytes sent a step and seconds in MPI (built with MPI only).
+// pairs, bytes sent a step, seconds in MPI and phases (built with MPI only).
 #include <mpi.h>
 
 #include <chrono>
