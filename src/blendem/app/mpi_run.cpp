@@ -12,6 +12,7 @@
 #include "blendem/app/signals.hpp"
 #include "blendem/core/input_error.hpp"
 #include "blendem/integrate/guards.hpp"
+#include "blendem/integrate/leaks.hpp"
 #include "blendem/integrate/step.hpp"
 #include "blendem/io/case_file.hpp"
 #include "blendem/parallel/mpi_ranks.hpp"
@@ -22,8 +23,9 @@ namespace blendem {
 namespace {
 
 // What rank 0 tells the others, broadcast as two words: the command and its steps.
-// kAdvanceRead: the steps, then the whole to rank 0; kGather: the whole alone.
-enum Command : std::uint64_t { kStart = 1, kAdvance = 2, kEnd = 3, kGather = 4, kAdvanceRead = 5 };
+// kAdvanceRead: the steps, then the whole to rank 0; kAdvanceRow: the steps,
+// then a series row's sums to rank 0; kGather: the whole alone.
+enum Command : std::uint64_t { kStart = 1, kAdvance = 2, kEnd = 3, kGather = 4, kAdvanceRead = 5, kAdvanceRow = 6 };
 
 void tell(Command command, std::uint64_t steps = 0) {
   std::uint64_t words[2] = {command, steps};
@@ -64,20 +66,41 @@ void advance_part(const Model& model, MpiPart& part, std::uint64_t steps) {
   for (std::uint64_t s = 0; s < steps; ++s) step_across(model, part);
 }
 
+// A series row's figures of every rank, summed on rank 0 (collective): the
+// kinetic energy and leaks of each rank's own beads, and a State of no beads
+// with the whole's clock, loads and diagnostics.
+struct RowSums {
+  RowFigures figures;
+  std::optional<State> summary;
+};
+RowSums row_sums(const Model& model, MpiPart& part) {
+  const State& mine = part.mine.state;
+  const std::optional<std::vector<double>> sums =
+      sums_on_root(part, {kinetic_energy(mine), static_cast<double>(count_leaks(model, mine))});
+  RowSums out;
+  out.summary = summary_on_root(part);
+  if (sums) out.figures = {(*sums)[0], static_cast<std::size_t>((*sums)[1])};
+  return out;
+}
+
 class MpiRunStepper final : public RunStepper {
  public:
-  void advance(const Model& model, State& state, std::uint64_t steps, bool read) override {
+  void advance(const Model& model, State& state, std::uint64_t steps, StepRead read) override {
     if (!part_) {
       tell(kStart);
       part_ = start_part(model, &state);
     }
-    tell(read ? kAdvanceRead : kAdvance, steps);
+    tell(read == StepRead::whole ? kAdvanceRead : read == StepRead::row ? kAdvanceRow : kAdvance, steps);
     advance_part(model, *part_, steps);  // a guard's StepFault goes to the run loop, as in one process
-    if (read)
-      take_whole(state);
-    else
-      state.time = part_->mine.state.time, state.step = part_->mine.state.step, stale_ = true;
+    if (read == StepRead::whole) return take_whole(state);
+    state.time = part_->mine.state.time, state.step = part_->mine.state.step, stale_ = true;
+    if (read != StepRead::row) return;
+    RowSums sums = row_sums(model, *part_);
+    row_ = sums.figures;
+    state.loads = std::move(sums.summary->loads);
+    state.diagnostics = sums.summary->diagnostics;
   }
+  RowFigures row() const override { return row_; }
   void before_checkpoint(const Model& model, State& state) override {
     if (!part_) return;
     if (stale_) {
@@ -109,6 +132,7 @@ class MpiRunStepper final : public RunStepper {
   }
   std::optional<MpiPart> part_;
   bool stale_ = false;  // `state`'s beads lag the ranks'
+  RowFigures row_;
 };
 
 // Ranks 1 and up: what rank 0 asks for. The case's model is read at the
@@ -133,8 +157,9 @@ int serve(const RunOptions& options) {
         }
       }
       if (command == kStart) part = start_part(*model, nullptr);
-      if (command == kAdvance || command == kAdvanceRead) advance_part(*model, *part, steps);
+      if (command == kAdvance || command == kAdvanceRead || command == kAdvanceRow) advance_part(*model, *part, steps);
       if (command == kAdvanceRead || command == kGather) gather_on_root(*part);
+      if (command == kAdvanceRow) row_sums(*model, *part);
     } catch (const StepFault&) {
       // Rank 0 has it too, and reports it.
     } catch (const std::exception& e) {

@@ -342,12 +342,16 @@ int run_loop(RunSetup& s, const RunOptions& options) {
       if (options.stop_at_step > 0) next = std::min(next, std::max(options.stop_at_step, state.step + 1));
       core_share.start(), window_share.start();
       raise_at_step.check(state.step, true);
+      bool row_from_stepper = false;  // the series row's figures summed by the ranks
       if (s.stepper) {
         // Across ranks the whole comes back to this rank only for the steps whose state is read.
+        // A series row alone is summed over the ranks, the beads left where they are.
         const auto due = [&](std::uint64_t every) { return every && next % every == 0; };
-        const bool read = next == total_steps || due(series_every) || due(snapshot_every) ||
-                          (mixing && due(analysis_every)) || (options.stop_at_step > 0 && next >= options.stop_at_step);
-        s.stepper->advance(model, state, next - state.step, read);
+        const bool whole = next == total_steps || due(snapshot_every) || (mixing && due(analysis_every)) ||
+                           (options.stop_at_step > 0 && next >= options.stop_at_step);
+        s.stepper->advance(model, state, next - state.step,
+                           whole ? StepRead::whole : due(series_every) ? StepRead::row : StepRead::clock);
+        row_from_stepper = !whole;
       } else
         advance(model, state, next - state.step);
       core_share.stop(), window_share.stop();
@@ -368,8 +372,10 @@ int run_loop(RunSetup& s, const RunOptions& options) {
                        "without tangential history", kWallSlots, state.time);
           warned_lost_histories = true;
         }
-        leaks = count_leaks(model, state);
-        series->append(model, state, kinetic_energy(state), leaks);
+        const RowFigures figures =
+            row_from_stepper ? s.stepper->row() : RowFigures{kinetic_energy(state), count_leaks(model, state)};
+        leaks = figures.leaks;
+        series->append(model, state, figures.kinetic_energy, leaks);
         // Where the deep contacts are (series.csv has the depth of the row's step only).
         OverlapRecord& deep = state.work.deepest_since_look;
         if (deep.fraction > model.guards.report_overlap_fraction)

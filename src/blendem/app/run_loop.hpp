@@ -16,11 +16,23 @@ namespace blendem {
 
 // How the loop steps the state when it is not stepped in this process alone
 // (across MPI ranks: app/mpi_run.hpp). Outside the hot loops, so an interface.
+// What the outputs read of the state after some steps: its clock alone, a
+// series row (the clock, loads, diagnostics, kinetic energy and leaks), or the
+// whole (the indices, a snapshot, the end).
+enum class StepRead { clock, row, whole };
+struct RowFigures {
+  double kinetic_energy = 0;  // J
+  std::size_t leaks = 0;
+};
+
 struct RunStepper {
   virtual ~RunStepper() = default;
-  // `steps` steps; with `read`, `state` is then the whole state again, for
-  // the outputs; without, only its clock is (the beads are the ranks').
-  virtual void advance(const Model& model, State& state, std::uint64_t steps, bool read) = 0;
+  // `steps` steps. Then, as `read` asks: `state` is the whole state again,
+  // for the outputs; or (StepRead::row) its clock, loads and diagnostics are
+  // the whole's, and row() has the rest of a series row, each summed over
+  // the ranks (its beads are the ranks'); or only its clock is.
+  virtual void advance(const Model& model, State& state, std::uint64_t steps, StepRead read) = 0;
+  virtual RowFigures row() const = 0;
   // Makes `state` the whole and a checkpoint's (its list built at its positions).
   virtual void before_checkpoint(const Model& model, State& state) = 0;
   virtual int ranks() const = 0;

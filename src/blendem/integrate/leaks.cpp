@@ -9,7 +9,7 @@ std::size_t count_leaks(const Model& model, const State& state) {
   // From the clock, so that a state that has not stepped yet can be checked.
   std::vector<BodyPose> poses;
   for (const Body& body : model.bodies) poses.push_back(body_pose(body, state.time));
-  return deterministic_sum<std::size_t>(p.size(), [&](std::size_t i) -> std::size_t {
+  return deterministic_sum<std::size_t>(p.owned(), [&](std::size_t i) -> std::size_t {  // a rank's own beads
     const Vec3 r = p.position[i];
     for (std::size_t b = 0; b < model.bodies.size(); ++b) {
       const Body& body = model.bodies[b];

@@ -1,7 +1,7 @@
 #pragma once
 // Particles where none can be: inside wall material (φ < 0 for some body at its
 // current pose) or outside the bounds of a container body. They are counted and
-// reported, never deleted.
+// reported, never deleted. Of a rank's part, its own beads.
 #include <cstddef>
 
 #include "blendem/integrate/model.hpp"

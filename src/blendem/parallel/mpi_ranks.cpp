@@ -135,10 +135,10 @@ void return_forces(MpiPart& part) {
 }
 
 // Every rank's records, on every rank (`root` < 0) or on `root` alone (the
-// others get none back).
-std::vector<PartRecords> gather_records(MpiPart& part, int root) {
+// others get none back); their summaries alone without `beads`.
+std::vector<PartRecords> gather_records(MpiPart& part, int root, bool beads = true) {
   Timed timed{part.comm_seconds};
-  const std::vector<char> mine = bytes_of(records_of(part.mine.state));
+  const std::vector<char> mine = bytes_of(beads ? records_of(part.mine.state) : summary_of(part.mine.state));
   const int ranks = part.size;
   long long size = static_cast<long long>(mine.size());
   std::vector<long long> sizes(ranks);
@@ -289,6 +289,25 @@ std::optional<State> gather_on_root(MpiPart& part) {
   std::vector<PartRecords> parts = gather_records(part, 0);
   if (parts.empty()) return std::nullopt;
   return whole_of(parts);
+}
+
+std::optional<State> summary_on_root(MpiPart& part) {
+  std::vector<PartRecords> parts = gather_records(part, 0, false);
+  if (parts.empty()) return std::nullopt;
+  return whole_of(parts);
+}
+
+std::optional<std::vector<double>> sums_on_root(MpiPart& part, const std::vector<double>& mine) {
+  Timed timed{part.comm_seconds};
+  std::vector<double> all(part.rank == 0 ? mine.size() * part.size : 0);
+  check(MPI_Gather(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, all.data(), static_cast<int>(mine.size()),
+                   MPI_DOUBLE, 0, part.comm),
+        "gathering the sums");
+  if (part.rank != 0) return std::nullopt;
+  std::vector<double> sum(mine.size(), 0);
+  for (int q = 0; q < part.size; ++q)
+    for (std::size_t k = 0; k < mine.size(); ++k) sum[k] += all[q * mine.size() + k];
+  return sum;
 }
 
 }  // namespace blendem

@@ -70,5 +70,11 @@ RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSet
 State gather_across(MpiPart& part);
 // The same on rank 0 alone (collective; the others get nothing): the outputs'.
 std::optional<State> gather_on_root(MpiPart& part);
+// On rank 0 (collective): a State of no beads with the whole's clock, loads
+// and diagnostics (what a series row reads besides its sums).
+std::optional<State> summary_on_root(MpiPart& part);
+// On rank 0 (collective): each of `mine`'s numbers summed over the ranks, in
+// rank order (the same sum on any thread count).
+std::optional<std::vector<double>> sums_on_root(MpiPart& part, const std::vector<double>& mine);
 
 }  // namespace blendem

@@ -186,7 +186,7 @@ SplitState split_state(const Model& model, const State& whole, const Decompositi
   return split;
 }
 
-PartRecords records_of(const State& part) {
+PartRecords summary_of(const State& part) {
   const ParticleStore& p = part.particles;
   PartRecords out;
   out.header.time = part.time;
@@ -199,6 +199,12 @@ PartRecords records_of(const State& part) {
   out.header.diagnostics = part.diagnostics;
   if (p.ghosts > 0) out.header.diagnostics.contacts = owned_contacts(part);
   out.loads = part.loads;
+  return out;
+}
+
+PartRecords records_of(const State& part) {
+  const ParticleStore& p = part.particles;
+  PartRecords out = summary_of(part);
   out.beads.resize(p.owned());
   for (std::size_t l = 0; l < p.owned(); ++l) out.beads[l] = bead_record(p, l, true);
   // The pairs this rank keeps: those whose keeper it owns (GhostPairs).

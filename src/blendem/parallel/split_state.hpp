@@ -79,6 +79,8 @@ struct PartRecords {
   std::vector<PairRecord> pairs;
 };
 PartRecords records_of(const State& part);
+// Its header and loads alone (no beads, no pairs): what a series row sums.
+PartRecords summary_of(const State& part);
 
 // Bead l of `p` as a record (its wall slots only `with_walls`), and a record
 // put into slot l of a sized store (the wall slots not: they go through
