@@ -209,7 +209,7 @@ time_limit = "10 min"
         check(r.returncode == 0, f"the study of 2 ranks a case is submitted: {r.returncode} {r.stderr.strip()}")
         script = open(os.path.join(ranks_out, "slurm", "tiny2.sh")).read() if os.path.exists(
             os.path.join(ranks_out, "slurm", "tiny2.sh")) else ""
-        check("#SBATCH --ntasks=2" in script and "exec mpirun -np 2 " in script, f"its job script: {script}")
+        check("#SBATCH --ntasks=2" in script and "exec mpirun --mca odls_base_sigkill_timeout 50 -np 2 " in script, f"its job script: {script}")
         wait_for("the job of 2 ranks ends", lambda: not squeue_ids(), 180)
         summary = os.path.join(ranks_out, "tiny2", "summary.json")
         got = json.load(open(summary)) if os.path.exists(summary) else {}

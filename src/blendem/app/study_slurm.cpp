@@ -165,10 +165,14 @@ std::string case_script(const StudyPlan& plan, const StudyJob& job, int threads,
   // A requeued job would start the case afresh: a resubmission resumes it instead.
   s << "#SBATCH --no-requeue\n";
   s << "# Written by `blendem study --scheduler slurm`; submit the study again to resume a stopped case.\n";
-  // Across ranks, Open MPI's mpirun starts them in the job's allocation (and
-  // passes the job's SIGTERM on to them: rank 0 checkpoints).
-  s << "exec " << (ranks > 1 ? "mpirun -np " + std::to_string(ranks) + " " : std::string()) << sh_word(self_exe())
-    << " run ";
+  // Across ranks, Open MPI's mpirun starts them in the job's allocation and
+  // passes the job's SIGTERM on to them (rank 0 checkpoints), but by default
+  // a second later, and kills them a second after that: too soon for the
+  // checkpoint of a large case. Given 50 s for each wait, the whole stays
+  // within the two minutes that --signal leaves before the limit.
+  s << "exec "
+    << (ranks > 1 ? "mpirun --mca odls_base_sigkill_timeout 50 -np " + std::to_string(ranks) + " " : std::string())
+    << sh_word(self_exe()) << " run ";
   // Absolute paths: a job may start in another folder than the submission's.
   const std::string dir = fs::absolute(job.out).string();
   if (job.action == StudyJob::Action::resume)
