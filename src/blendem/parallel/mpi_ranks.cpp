@@ -50,88 +50,61 @@ void index_sends(MpiPart& part) {
     }
 }
 
-// Each ghost's position, velocity and spin from its owner.
-void exchange_ghosts(MpiPart& part) {
+// One message each way between the ranks that share ghosts: to each rank q,
+// `width` vectors a bead of this rank's `out[q]`, packed by pack(l, at); from
+// each, as many a bead of `in[q]`, handed to unpack(l, at) in rank order.
+template <class Pack, class Unpack>
+void swap_with_neighbours(MpiPart& part, const std::vector<std::vector<std::uint32_t>>& out,
+                          const std::vector<std::vector<std::uint32_t>>& in, std::size_t width, int tag,
+                          const char* what, Pack pack, Unpack unpack) {
   Timed timed{part.comm_seconds};
-  ParticleStore& p = part.mine.state.particles;
   const int ranks = part.size;
-  std::vector<std::vector<Vec3>>& out = part.scratch.ghosts_out;
-  std::vector<std::vector<Vec3>>& in = part.scratch.ghosts_in;
+  std::vector<std::vector<Vec3>>& sent = part.scratch.ghosts_out;
+  std::vector<std::vector<Vec3>>& received = part.scratch.ghosts_in;
   std::vector<MPI_Request>& requests = part.scratch.requests;
-  out.resize(ranks), in.resize(ranks), requests.clear();
+  sent.resize(ranks), received.resize(ranks), requests.clear();
   for (int q = 0; q < ranks; ++q) {
-    if (!part.receive_slots[q].empty()) {
-      in[q].resize(3 * part.receive_slots[q].size());
-      requests.emplace_back();
-      check(MPI_Irecv(in[q].data(), static_cast<int>(in[q].size() * 3), MPI_DOUBLE, q, 1, part.comm,
-                      &requests.back()),
-            "receiving ghosts");
-    }
+    if (in[q].empty()) continue;
+    received[q].resize(width * in[q].size());
+    requests.emplace_back();
+    check(MPI_Irecv(received[q].data(), static_cast<int>(received[q].size() * 3), MPI_DOUBLE, q, tag, part.comm,
+                    &requests.back()),
+          what);
   }
   for (int q = 0; q < ranks; ++q) {
-    if (part.send_index[q].empty()) continue;
-    std::vector<Vec3>& o = out[q];
-    o.clear();
-    for (std::uint32_t i : part.send_index[q]) {
-      o.push_back(p.position[i]);
-      o.push_back(p.velocity[i]);
-      o.push_back(p.angular_velocity[i]);
-    }
+    if (out[q].empty()) continue;
+    std::vector<Vec3>& o = sent[q];
+    o.resize(width * out[q].size());
+    for (std::size_t k = 0; k < out[q].size(); ++k) pack(out[q][k], o.data() + width * k);
     part.bytes_sent += o.size() * sizeof(Vec3);
     requests.emplace_back();
-    check(MPI_Isend(o.data(), static_cast<int>(o.size() * 3), MPI_DOUBLE, q, 1, part.comm, &requests.back()),
-          "sending ghosts");
+    check(MPI_Isend(o.data(), static_cast<int>(o.size() * 3), MPI_DOUBLE, q, tag, part.comm, &requests.back()), what);
   }
-  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "the ghosts' exchange");
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), what);
   for (int q = 0; q < ranks; ++q)
-    for (std::size_t k = 0; k < part.receive_slots[q].size(); ++k) {
-      const std::uint32_t l = part.receive_slots[q][k];
-      p.position[l] = in[q][3 * k];
-      p.velocity[l] = in[q][3 * k + 1];
-      p.angular_velocity[l] = in[q][3 * k + 2];
-    }
+    for (std::size_t k = 0; k < in[q].size(); ++k) unpack(in[q][k], received[q].data() + width * k);
+}
+
+// Each ghost's position, velocity and spin from its owner.
+void exchange_ghosts(MpiPart& part) {
+  ParticleStore& p = part.mine.state.particles;
+  swap_with_neighbours(
+      part, part.send_index, part.receive_slots, 3, 1, "the ghosts' exchange",
+      [&](std::uint32_t i, Vec3* at) { at[0] = p.position[i], at[1] = p.velocity[i], at[2] = p.angular_velocity[i]; },
+      [&](std::uint32_t l, const Vec3* at) {
+        p.position[l] = at[0], p.velocity[l] = at[1], p.angular_velocity[l] = at[2];
+      });
 }
 
 // The force and torque that this rank's pairs put on its ghosts, to their
 // owners, which add them: from rank 0 up, each rank's in its ghost order
 // (return_ghost_forces's order).
 void return_forces(MpiPart& part) {
-  Timed timed{part.comm_seconds};
   ParticleStore& p = part.mine.state.particles;
-  const int ranks = part.size;
-  std::vector<std::vector<Vec3>>& out = part.scratch.ghosts_out;
-  std::vector<std::vector<Vec3>>& in = part.scratch.ghosts_in;
-  std::vector<MPI_Request>& requests = part.scratch.requests;
-  out.resize(ranks), in.resize(ranks), requests.clear();
-  for (int q = 0; q < ranks; ++q) {
-    if (part.send_index[q].empty()) continue;
-    in[q].resize(2 * part.send_index[q].size());
-    requests.emplace_back();
-    check(MPI_Irecv(in[q].data(), static_cast<int>(in[q].size() * 3), MPI_DOUBLE, q, 2, part.comm,
-                    &requests.back()),
-          "receiving the ghosts' forces");
-  }
-  for (int q = 0; q < ranks; ++q) {
-    if (part.receive_slots[q].empty()) continue;
-    std::vector<Vec3>& o = out[q];
-    o.clear();
-    for (std::uint32_t l : part.receive_slots[q]) {
-      o.push_back(p.force[l]);
-      o.push_back(p.torque[l]);
-    }
-    part.bytes_sent += o.size() * sizeof(Vec3);
-    requests.emplace_back();
-    check(MPI_Isend(o.data(), static_cast<int>(o.size() * 3), MPI_DOUBLE, q, 2, part.comm, &requests.back()),
-          "sending the ghosts' forces");
-  }
-  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE),
-        "the return of the ghosts' forces");
-  for (int q = 0; q < ranks; ++q)
-    for (std::size_t k = 0; k < part.send_index[q].size(); ++k) {
-      const std::uint32_t i = part.send_index[q][k];
-      p.force[i] += in[q][2 * k];
-      p.torque[i] += in[q][2 * k + 1];
-    }
+  swap_with_neighbours(
+      part, part.receive_slots, part.send_index, 2, 2, "the return of the ghosts' forces",
+      [&](std::uint32_t l, Vec3* at) { at[0] = p.force[l], at[1] = p.torque[l]; },
+      [&](std::uint32_t i, const Vec3* at) { p.force[i] += at[0], p.torque[i] += at[1]; });
 }
 
 // Every rank's records, on every rank (`root` < 0) or on `root` alone (the
