@@ -89,6 +89,16 @@ for ranks in (1, 2, 3, 4):
     # One progress line, one report: rank 0 alone writes.
     check(r.stdout.count("outputs in") == 1, f"{ranks} ranks: the closing lines {r.stdout.count('outputs in')} times")
     same_run(one, out, f"{ranks} ranks")
+    # The summary's records of the steps come from the ranks' own: the deepest
+    # overlap (one rank's run is one process's, bit for bit), the phases' times.
+    ref = json.load(open(os.path.join(one, "summary.json")))
+    deep, ref_deep = summary.get("deepest_overlap", {}), ref.get("deepest_overlap", {})
+    check("fraction" in ref_deep and "fraction" in deep and deep["fraction"] > 0,
+          f"{ranks} ranks: the summary's deepest overlap {deep}")
+    if ranks == 1:
+        check(deep == ref_deep, f"1 rank: the deepest overlap {deep} against one process's {ref_deep}")
+    check(summary["phase_seconds"]["particle-particle forces"] > 0.1 * ref["phase_seconds"]["particle-particle forces"],
+          f"{ranks} ranks: the summary's phase times {summary['phase_seconds']} against {ref['phase_seconds']}")
 
 # The small mixer (cases/default.toml: 10 000 beads in the reference ribbon
 # mixer, its blade an SDF grid), 200 steps: 1 process against 2 and 3 ranks.

@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -89,6 +90,8 @@ class MpiRunStepper final : public RunStepper {
     if (!part_) {
       tell(kStart);
       part_ = start_part(model, &state);
+      const StepWorkspace& w = state.work;  // what this process's own steps (the fill's) had
+      base_ = {w.deepest_since_look, w.deepest_of_run, w.overlap_excursions, w.longest_overlap_excursion, w.timers};
     }
     tell(read == StepRead::whole ? kAdvanceRead : read == StepRead::row ? kAdvanceRow : kAdvance, steps);
     advance_part(model, *part_, steps);  // a guard's StepFault goes to the run loop, as in one process
@@ -99,6 +102,7 @@ class MpiRunStepper final : public RunStepper {
     row_ = sums.figures;
     state.loads = std::move(sums.summary->loads);
     state.diagnostics = sums.summary->diagnostics;
+    take_report(state);
   }
   RowFigures row() const override { return row_; }
   void before_checkpoint(const Model& model, State& state) override {
@@ -117,8 +121,19 @@ class MpiRunStepper final : public RunStepper {
   }
 
  private:
+  // The ranks' workspaces' overlaps and timers into `state`'s, for the log and the summary.
+  void take_report(State& state) {
+    const WorkReport r = *work_report_on_root(*part_);
+    StepWorkspace& w = state.work;
+    if (r.since_look.fraction > w.deepest_since_look.fraction) w.deepest_since_look = r.since_look;
+    w.deepest_of_run = r.of_run.fraction > base_.of_run.fraction ? r.of_run : base_.of_run;
+    w.overlap_excursions = base_.excursions + r.excursions;
+    w.longest_overlap_excursion = std::max(base_.longest_excursion, r.longest_excursion);
+    for (int k = 0; k < kPhaseCount; ++k) w.timers.seconds[k] = base_.timers.seconds[k] + r.timers.seconds[k];
+  }
   // The ranks' beads gathered into `state`.
   void take_whole(State& state) {
+    take_report(state);
     State whole = *gather_on_root(*part_);
     state.particles = std::move(whole.particles);
     state.neighbors = std::move(whole.neighbors);
@@ -133,6 +148,7 @@ class MpiRunStepper final : public RunStepper {
   std::optional<MpiPart> part_;
   bool stale_ = false;  // `state`'s beads lag the ranks'
   RowFigures row_;
+  WorkReport base_;  // this process's own records before the ranks took over
 };
 
 // Ranks 1 and up: what rank 0 asks for. The case's model is read at the
@@ -158,8 +174,8 @@ int serve(const RunOptions& options) {
       }
       if (command == kStart) part = start_part(*model, nullptr);
       if (command == kAdvance || command == kAdvanceRead || command == kAdvanceRow) advance_part(*model, *part, steps);
-      if (command == kAdvanceRead || command == kGather) gather_on_root(*part);
-      if (command == kAdvanceRow) row_sums(*model, *part);
+      if (command == kAdvanceRead || command == kGather) work_report_on_root(*part), gather_on_root(*part);
+      if (command == kAdvanceRow) row_sums(*model, *part), work_report_on_root(*part);
     } catch (const StepFault&) {
       // Rank 0 has it too, and reports it.
     } catch (const std::exception& e) {

@@ -50,6 +50,16 @@ void index_sends(MpiPart& part) {
     }
 }
 
+WorkReport report_of(const StepWorkspace& w) {
+  return {w.deepest_since_look, w.deepest_of_run, w.overlap_excursions, w.longest_overlap_excursion, w.timers};
+}
+
+void put_report(StepWorkspace& w, const WorkReport& r) {
+  w.deepest_since_look = r.since_look, w.deepest_of_run = r.of_run;
+  w.overlap_excursions = r.excursions, w.longest_overlap_excursion = r.longest_excursion;
+  w.timers = r.timers;
+}
+
 // One message each way between the ranks that share ghosts: to each rank q,
 // `width` vectors a bead of this rank's `out[q]`, packed by pack(l, at); from
 // each, as many a bead of `in[q]`, handed to unpack(l, at) in rank order.
@@ -198,6 +208,9 @@ RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSet
     check(MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, part.comm), "the largest displacement");
   }
   if (moved > kRebuildDisplacementFraction * model.neighbor.skin) {
+    // The part's workspace is set up afresh below (a new part at a re-cut,
+    // adopt's prepare at any rebuild): what the run's summary reads of it is kept.
+    const WorkReport kept = report_of(part.mine.state.work);
     ++part.rebuilds;
     outcome.rebuilt = true;
     // The counts in the boxes: the cut is made again (the whole through
@@ -236,6 +249,7 @@ RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSet
       rebuild_locally(model, part);
     }
     adopt(model, part.mine.state, !outcome.rebalanced);
+    put_report(part.mine.state.work, kept);
   }
   step_forces(model, part.mine.state, moved);
   if (outcome.rebuilt) index_sends(part);  // the rebuild may have re-sorted
@@ -268,6 +282,30 @@ std::optional<State> summary_on_root(MpiPart& part) {
   std::vector<PartRecords> parts = gather_records(part, 0, false);
   if (parts.empty()) return std::nullopt;
   return whole_of(parts);
+}
+
+std::optional<WorkReport> work_report_on_root(MpiPart& part) {
+  StepWorkspace& w = part.mine.state.work;
+  const WorkReport mine = report_of(w);
+  w.deepest_since_look = OverlapRecord{};
+  std::vector<WorkReport> all(part.rank == 0 ? part.size : 0);
+  {
+    Timed timed{part.comm_seconds};
+    check(MPI_Gather(&mine, sizeof mine, MPI_BYTE, all.data(), sizeof mine, MPI_BYTE, 0, part.comm),
+          "gathering the ranks' reports");
+  }
+  if (part.rank != 0) return std::nullopt;
+  WorkReport merged = all[0];
+  merged.excursions = 0;
+  merged.timers = PhaseTimers{};
+  for (const WorkReport& r : all) {
+    if (r.since_look.fraction > merged.since_look.fraction) merged.since_look = r.since_look;
+    if (r.of_run.fraction > merged.of_run.fraction) merged.of_run = r.of_run;
+    merged.excursions += r.excursions;
+    merged.longest_excursion = std::max(merged.longest_excursion, r.longest_excursion);
+    for (int k = 0; k < kPhaseCount; ++k) merged.timers.seconds[k] += r.timers.seconds[k] / part.size;
+  }
+  return merged;
 }
 
 std::optional<std::vector<double>> sums_on_root(MpiPart& part, const std::vector<double>& mine) {

@@ -77,4 +77,17 @@ std::optional<State> summary_on_root(MpiPart& part);
 // rank order (the same sum on any thread count).
 std::optional<std::vector<double>> sums_on_root(MpiPart& part, const std::vector<double>& mine);
 
+// What a run's summary reads of the ranks' workspaces: the deepest overlap
+// since the last look (each rank's then forgotten) and of the run, the
+// excursions beyond the overlap guard (summed) and the longest, and each
+// phase's seconds (the ranks' mean).
+struct WorkReport {
+  OverlapRecord since_look, of_run;
+  std::uint64_t excursions = 0, longest_excursion = 0;
+  PhaseTimers timers;
+};
+// On rank 0 (collective): the ranks' reports merged (of equal overlaps the
+// lowest rank's).
+std::optional<WorkReport> work_report_on_root(MpiPart& part);
+
 }  // namespace blendem
