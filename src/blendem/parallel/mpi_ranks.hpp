@@ -32,7 +32,7 @@ struct MpiPart {
   std::vector<std::vector<std::uint32_t>> send_ids, send_index;
   // From each rank: the local indices of the ghosts it fills, in its order.
   std::vector<std::vector<std::uint32_t>> receive_slots;
-  std::uint64_t bytes_sent = 0;  // since the split: the ghosts' motion and the rebuilds' parts
+  std::uint64_t bytes_sent = 0;  // since the split: the ghosts' motion and forces, the rebuilds' parts
   // s since the split: in MPI's calls (waiting on the others included), and
   // putting the whole together and splitting it again at the rebuilds.
   double comm_seconds = 0, resplit_seconds = 0;
@@ -40,7 +40,7 @@ struct MpiPart {
   // The steps' and the rebuilds' scratch, kept so that no step allocates
   // and no rebuild faults its arrays in afresh.
   struct Scratch {
-    std::vector<std::vector<Vec3>> ghosts_out, ghosts_in;  // per rank: the ghosts' motion
+    std::vector<std::vector<Vec3>> ghosts_out, ghosts_in;  // per rank: the ghosts' motion, or their forces back
     std::vector<MPI_Request> requests;
     SpringCarry carry;                      // the live springs before a rebuild, by the old indices
     std::vector<std::uint32_t> old_id;      // the ids those indices had
