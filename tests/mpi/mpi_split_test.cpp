@@ -11,7 +11,11 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <string>
+#include <vector>
 
+#include "blendem/integrate/guards.hpp"
+#include "blendem/integrate/step.hpp"
 #include "blendem/parallel/mpi_ranks.hpp"
 #include "support/paddle_box.hpp"
 
@@ -139,6 +143,48 @@ TEST(MpiSplit, RanksFollowOneProcessNeverLoseABeadAndGatherToTheWhole) {
     std::printf("%d ranks: %.0f rebuilds, %.0f migrations, positions within %.3g m after %u steps, %.3g MB sent by "
                 "rank 0\n",
                 part.size, rebuilds, migrated, worst, kSteps, static_cast<double>(part.bytes_sent) / 1e6);
+}
+
+// A guard that trips on one rank stops every rank with that rank's message,
+// which names the bead: a bead of the last rank set moving fast, and the
+// limit of speed between it and the next fastest after the first step, so
+// that only the last rank trips.
+TEST(MpiSplit, AGuardTrippedOnOneRankStopsEveryRankWithItsMessage) {
+  const test::PaddleBox& box = test::stirred_box();
+  State start = box.state;
+  const Decomposition cut = bisect(start.particles.position, split_domain(box.model, start.particles),
+                                   static_cast<unsigned>(world_size()));
+  std::size_t fast = 0;
+  while (owner_of(cut, start.particles.position[fast]) != static_cast<unsigned>(world_size() - 1)) ++fast;
+  start.particles.velocity[fast] = {0, 0.5, 0};  // m/s, some five times the paddle's beads
+  State one = start;
+  advance(box.model, one, 1);
+  std::vector<std::pair<double, std::uint32_t>> speeds;
+  for (std::size_t i = 0; i < one.particles.size(); ++i)
+    speeds.push_back({norm(one.particles.velocity[i]), one.particles.id[i]});
+  std::sort(speeds.rbegin(), speeds.rend());
+  ASSERT_GT(speeds[0].first, speeds[1].first * (1 + 1e-6));
+  Model model = box.model;
+  model.guards.max_speed = 0.5 * (speeds[0].first + speeds[1].first);
+  const std::string bead = "particle id " + std::to_string(speeds[0].second) + " ";
+  MpiPart part = split_across(model, start, MPI_COMM_WORLD);
+  adopt(model, part.mine.state);
+  double owner = -1;
+  for (std::size_t l = 0; l < part.mine.state.particles.owned(); ++l)
+    if (part.mine.state.particles.id[l] == speeds[0].second) owner = part.rank;
+  owner = max_over_ranks(owner);
+  std::string message;
+  try {
+    step_across(model, part);
+  } catch (const StepFault& e) {
+    message = e.what();
+  }
+  const double named = sum_over_ranks(message.find(bead) != std::string::npos ? 1.0 : 0.0);
+  EXPECT_EQ(named, static_cast<double>(part.size)) << "rank " << part.rank << ": " << message;
+  EXPECT_EQ(owner, static_cast<double>(part.size - 1));
+  if (part.rank == 0)
+    std::printf("%d ranks: bead %u on rank %.0f tripped the speed guard; every rank says \"%.60s…\"\n", part.size,
+                speeds[0].second, owner, message.c_str());
 }
 
 }  // namespace

@@ -92,7 +92,9 @@ void check_guards(const Model& model, const State& state) {
   }
   const GuardSettings& g = model.guards;
   const bool hard = d.max_overlap_fraction > g.hard_overlap_fraction;
-  if (hard || held_too_long(model, state)) {
+  // A rank's part trips the hold only where its own deepest contact is beyond
+  // (in one process a count above zero means it is).
+  if (hard || (d.max_overlap_fraction > g.max_overlap_fraction && held_too_long(model, state))) {
     std::ostringstream out;
     out << "overlap of " << 100 * d.max_overlap_fraction << "% of the diameter, ";
     if (hard)
@@ -107,13 +109,27 @@ void check_guards(const Model& model, const State& state) {
   }
 }
 
-bool note_overlaps(const Model& model, State& state) {
-  StepWorkspace& w = state.work;
-  std::size_t deepest = 0;  // of equal blocks the first: the same on any thread count
+namespace {
+// The block of the step's deepest overlap (of equal blocks the first: the same on any thread count).
+std::size_t deepest_block(const StepWorkspace& w) {
+  std::size_t deepest = 0;
   for (std::size_t b = 1; b < w.block_diagnostics.size(); ++b)
     if (w.block_diagnostics[b].max_overlap_fraction > w.block_diagnostics[deepest].max_overlap_fraction) deepest = b;
+  return deepest;
+}
+}  // namespace
+
+double deepest_overlap(const State& state) {
+  const StepWorkspace& w = state.work;
+  return w.block_diagnostics.empty() ? 0 : w.block_diagnostics[deepest_block(w)].max_overlap_fraction;
+}
+
+bool note_overlaps(const Model& model, State& state, double whole_deepest) {
+  StepWorkspace& w = state.work;
+  const std::size_t deepest = deepest_block(w);
   const double fraction = w.block_diagnostics.empty() ? 0 : w.block_diagnostics[deepest].max_overlap_fraction;
-  state.overlap_beyond_steps = fraction > model.guards.max_overlap_fraction ? state.overlap_beyond_steps + 1 : 0;
+  const double counted = whole_deepest >= 0 ? whole_deepest : fraction;
+  state.overlap_beyond_steps = counted > model.guards.max_overlap_fraction ? state.overlap_beyond_steps + 1 : 0;
   if (state.overlap_beyond_steps == 1) ++w.overlap_excursions;
   w.longest_overlap_excursion = std::max(w.longest_overlap_excursion, state.overlap_beyond_steps);
   if (fraction > w.deepest_since_look.fraction) {
@@ -132,7 +148,8 @@ bool note_overlaps(const Model& model, State& state) {
     r.partner_radius = r.with_wall ? 0 : p.radius[b.max_overlap_partner];
     if (fraction > w.deepest_of_run.fraction) w.deepest_of_run = r;
   }
-  return fraction > model.guards.hard_overlap_fraction || held_too_long(model, state);
+  return fraction > model.guards.hard_overlap_fraction ||
+         (fraction > model.guards.max_overlap_fraction && held_too_long(model, state));
 }
 
 }  // namespace blendem

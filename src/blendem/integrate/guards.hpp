@@ -33,6 +33,13 @@ std::string describe_wall_shape(const Model& model, std::uint32_t shape);
 // lies beyond guards.max_overlap (state.overlap_beyond_steps), keeps where
 // the deepest contacts were (StepWorkspace::deepest_since_look and
 // deepest_of_run), and says whether check_guards' overlap test will trip.
-bool note_overlaps(const Model& model, State& state);
+// `whole_deepest` (≥ 0): the deepest overlap of the whole, of which `state`
+// is a rank's part (parallel/): the steps in a row are counted on it, so that
+// every rank counts as one process would, and a rank's own deepest overlap
+// beyond guards.max_overlap trips the guard when they have lasted too long.
+bool note_overlaps(const Model& model, State& state, double whole_deepest = -1);
+
+// The step's deepest overlap (a fraction of the smaller diameter) from the blocks' partials.
+double deepest_overlap(const State& state);
 
 }  // namespace blendem

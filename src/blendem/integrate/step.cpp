@@ -106,8 +106,8 @@ void step_forces(const Model& model, State& state, double moved) {
   compute_forces(model, state);
 }
 
-void finish_step(const Model& model, State& state) {
-  note_overlaps(model, state);
+void finish_step(const Model& model, State& state, double whole_deepest) {
+  note_overlaps(model, state, whole_deepest);
   timed(state, kPhaseIntegrate, [&] { kick_and_scan(model, state); });
   checks(model, state);
 }

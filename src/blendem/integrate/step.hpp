@@ -41,9 +41,9 @@ void close_step(const Model& model, State& state, double moved);
 // close_step in two, for a caller that acts between the forces and the
 // closing kick (the ranks' return of their ghosts' forces to the owners):
 // step_forces is the clock, the list and the forces; finish_step the kick and
-// the guards.
+// the guards (`whole_deepest`: note_overlaps's, for a rank's part).
 void step_forces(const Model& model, State& state, double moved);
-void finish_step(const Model& model, State& state);
+void finish_step(const Model& model, State& state, double whole_deepest = -1);
 
 // Sets up the workspace of a state whose beads and springs were put
 // together elsewhere (a rank's part of a split state, parallel/), keeping

@@ -254,19 +254,32 @@ RankStepOutcome step_across(const Model& model, MpiPart& part, const RankStepSet
   step_forces(model, part.mine.state, moved);
   if (outcome.rebuilt) index_sends(part);  // the rebuild may have re-sorted
   return_forces(part);
-  int fault = 0;
+  // The whole's deepest overlap, on which every rank counts the steps beyond the guard.
+  double deepest = deepest_overlap(part.mine.state);
+  {
+    Timed timed{part.comm_seconds};
+    check(MPI_Allreduce(MPI_IN_PLACE, &deepest, 1, MPI_DOUBLE, MPI_MAX, part.comm), "the deepest overlap");
+  }
+  int faulted = part.size;  // the lowest rank whose guard tripped
   std::string what;
   try {
-    finish_step(model, part.mine.state);
+    finish_step(model, part.mine.state, deepest);
   } catch (const StepFault& e) {
-    fault = 1;
+    faulted = part.rank;
     what = e.what();
   }
   {
     Timed timed{part.comm_seconds};
-    check(MPI_Allreduce(MPI_IN_PLACE, &fault, 1, MPI_INT, MPI_MAX, part.comm), "the guards");
+    check(MPI_Allreduce(MPI_IN_PLACE, &faulted, 1, MPI_INT, MPI_MIN, part.comm), "the guards");
+    if (faulted < part.size) {
+      // Its message on every rank: rank 0 reports it.
+      long long length = static_cast<long long>(what.size());
+      check(MPI_Bcast(&length, 1, MPI_LONG_LONG, faulted, part.comm), "the guard's message");
+      what.resize(static_cast<std::size_t>(length));
+      check(MPI_Bcast(what.data(), static_cast<int>(length), MPI_CHAR, faulted, part.comm), "the guard's message");
+    }
   }
-  if (fault) throw StepFault(what.empty() ? "a guard tripped on another rank" : what);
+  if (faulted < part.size) throw StepFault(what);
   return outcome;
 }
 
@@ -296,12 +309,12 @@ std::optional<WorkReport> work_report_on_root(MpiPart& part) {
   }
   if (part.rank != 0) return std::nullopt;
   WorkReport merged = all[0];
-  merged.excursions = 0;
   merged.timers = PhaseTimers{};
   for (const WorkReport& r : all) {
     if (r.since_look.fraction > merged.since_look.fraction) merged.since_look = r.since_look;
     if (r.of_run.fraction > merged.of_run.fraction) merged.of_run = r.of_run;
-    merged.excursions += r.excursions;
+    // Counted on the whole's deepest overlap: the same on every rank.
+    merged.excursions = std::max(merged.excursions, r.excursions);
     merged.longest_excursion = std::max(merged.longest_excursion, r.longest_excursion);
     for (int k = 0; k < kPhaseCount; ++k) merged.timers.seconds[k] += r.timers.seconds[k] / part.size;
   }

@@ -79,8 +79,9 @@ std::optional<std::vector<double>> sums_on_root(MpiPart& part, const std::vector
 
 // What a run's summary reads of the ranks' workspaces: the deepest overlap
 // since the last look (each rank's then forgotten) and of the run, the
-// excursions beyond the overlap guard (summed) and the longest, and each
-// phase's seconds (the ranks' mean).
+// excursions beyond the overlap guard and the longest (counted on the whole's
+// deepest overlap, the same on every rank), and each phase's seconds (the
+// ranks' mean).
 struct WorkReport {
   OverlapRecord since_look, of_run;
   std::uint64_t excursions = 0, longest_excursion = 0;

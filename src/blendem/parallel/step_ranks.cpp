@@ -41,7 +41,10 @@ RankStepOutcome step_ranks(const Model& model, SplitState& split, const RankStep
   for (RankPart& part : split.ranks) step_forces(model, part.state, moved);
   if (outcome.rebuilt) link_ghosts(split);  // the rebuild may have re-sorted
   return_ghost_forces(split);
-  for (RankPart& part : split.ranks) finish_step(model, part.state);
+  // The whole's deepest overlap, on which every rank counts the steps beyond the guard.
+  double deepest = 0;
+  for (const RankPart& part : split.ranks) deepest = std::max(deepest, deepest_overlap(part.state));
+  for (RankPart& part : split.ranks) finish_step(model, part.state, deepest);
   return outcome;
 }
 
