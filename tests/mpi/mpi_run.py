@@ -177,6 +177,10 @@ if len(workers) >= 2:
 _, err = job.communicate(timeout=120)
 check(job.returncode != 0 and "exited on signal 9" in err,
       f"a killed rank ends the job: exit {job.returncode}, {err[-400:]}")
+# Rank 0 watches the ranks of its node: one line of its own naming the rank and the command that resumes.
+said = [l for l in err.splitlines() if l.startswith("blendem: error")]
+check(len(said) == 1 and said[0].startswith("blendem: error: rank 1 ") and f"blendem run --resume {killed}" in said[0],
+      f"a killed rank: blendem's own line {said}")
 check(os.path.exists(os.path.join(killed, "checkpoint.bin")), "a killed rank: the last checkpoint is kept")
 r = blendem("run", "--resume", killed, "--threads", "1", "--quiet", ranks=2)
 summary = json.load(open(os.path.join(killed, "summary.json"))) if os.path.exists(os.path.join(killed, "summary.json")) else {}

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "blendem/app/mpi_watch.hpp"
 #include "blendem/app/run_loop.hpp"
 #include "blendem/app/signals.hpp"
 #include "blendem/core/input_error.hpp"
@@ -194,17 +195,24 @@ int run_across_ranks(const RunOptions& options) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   int code = kExitOk;
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const std::string folder = options.resume_dir.empty() ? options.out_dir : options.resume_dir;
+  RankWatch watch("mpirun -np " + std::to_string(size) + " blendem run --resume " +
+                  (folder.empty() ? std::string("OUT") : folder));
   if (rank == 0) {
     MpiRunStepper stepper;
     RunOptions with_ranks = options;
-    MPI_Comm_size(MPI_COMM_WORLD, &with_ranks.ranks);
+    with_ranks.ranks = size;
     try {
       code = run_command(with_ranks, &stepper);
     } catch (...) {
+      watch.stop();
       tell(kEnd);  // the others are waiting for the next command
       MPI_Finalize();
       throw;
     }
+    watch.stop();
     tell(kEnd);
   } else {
     code = serve(options);
