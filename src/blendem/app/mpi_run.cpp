@@ -91,8 +91,7 @@ class MpiRunStepper final : public RunStepper {
     if (!part_) {
       tell(kStart);
       part_ = start_part(model, &state);
-      const StepWorkspace& w = state.work;  // what this process's own steps (the fill's) had
-      base_ = {w.deepest_since_look, w.deepest_of_run, w.overlap_excursions, w.longest_overlap_excursion, w.timers};
+      base_ = report_of(state.work);  // what this process's own steps (the fill's) had
     }
     tell(read == StepRead::whole ? kAdvanceRead : read == StepRead::row ? kAdvanceRow : kAdvance, steps);
     advance_part(model, *part_, steps);  // a guard's StepFault goes to the run loop, as in one process

@@ -50,16 +50,6 @@ void index_sends(MpiPart& part) {
     }
 }
 
-WorkReport report_of(const StepWorkspace& w) {
-  return {w.deepest_since_look, w.deepest_of_run, w.overlap_excursions, w.longest_overlap_excursion, w.timers};
-}
-
-void put_report(StepWorkspace& w, const WorkReport& r) {
-  w.deepest_since_look = r.since_look, w.deepest_of_run = r.of_run;
-  w.overlap_excursions = r.excursions, w.longest_overlap_excursion = r.longest_excursion;
-  w.timers = r.timers;
-}
-
 // One message each way between the ranks that share ghosts: to each rank q,
 // `width` vectors a bead of this rank's `out[q]`, packed by pack(l, at); from
 // each, as many a bead of `in[q]`, handed to unpack(l, at) in rank order.
@@ -295,6 +285,16 @@ std::optional<State> summary_on_root(MpiPart& part) {
   std::vector<PartRecords> parts = gather_records(part, 0, false);
   if (parts.empty()) return std::nullopt;
   return whole_of(parts);
+}
+
+WorkReport report_of(const StepWorkspace& w) {
+  return {w.deepest_since_look, w.deepest_of_run, w.overlap_excursions, w.longest_overlap_excursion, w.timers};
+}
+
+void put_report(StepWorkspace& w, const WorkReport& r) {
+  w.deepest_since_look = r.since_look, w.deepest_of_run = r.of_run;
+  w.overlap_excursions = r.excursions, w.longest_overlap_excursion = r.longest_excursion;
+  w.timers = r.timers;
 }
 
 std::optional<WorkReport> work_report_on_root(MpiPart& part) {

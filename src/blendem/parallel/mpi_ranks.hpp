@@ -87,6 +87,9 @@ struct WorkReport {
   std::uint64_t excursions = 0, longest_excursion = 0;
   PhaseTimers timers;
 };
+// A workspace's report, and a report put back into one.
+WorkReport report_of(const StepWorkspace& w);
+void put_report(StepWorkspace& w, const WorkReport& r);
 // On rank 0 (collective): the ranks' reports merged (of equal overlaps the
 // lowest rank's).
 std::optional<WorkReport> work_report_on_root(MpiPart& part);
